@@ -1,0 +1,39 @@
+# Two set-up commands: `make demo` and `make test`. Both create .venv when missing.
+PYTHON ?= python3
+VENV   ?= .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+OUT    ?= out/demo
+
+.PHONY: all demo test lint lab bench exercises clean
+
+all: test
+
+$(STAMP): pyproject.toml
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[test,qi]'
+	@touch $(STAMP)
+
+demo: $(STAMP)
+	QI_LOG_LEVEL=error MPLBACKEND=Agg $(VENV)/bin/nao-teach demo --out $(OUT)
+
+test: $(STAMP)
+	$(VENV)/bin/ruff check .
+	QI_LOG_LEVEL=error MPLBACKEND=Agg $(PY) -m pytest
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
+
+lab: $(STAMP)
+	$(VENV)/bin/jupyter lab notebooks/
+
+bench: $(STAMP)
+	QI_LOG_LEVEL=error MPLBACKEND=Agg $(VENV)/bin/nao-teach bench
+
+exercises: $(STAMP)
+	$(PY) tools/make_exercises.py
+
+clean:
+	rm -rf out .pytest_cache build *.egg-info

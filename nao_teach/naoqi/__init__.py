@@ -1,0 +1,1 @@
+"""naoqi layer (see DESIGN.md §2)."""

@@ -1,0 +1,1 @@
+"""perception layer (see DESIGN.md §2)."""
