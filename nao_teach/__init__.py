@@ -17,7 +17,7 @@ __all__ = ["connect", "__version__"]
 
 
 def connect(url: str = "sim://aisl_lab", **kwargs):
-    """Open a NAOqi-shaped session: ``sim://NAME_OR_FILE`` in process, ``tcp://HOST:PORT`` over libqi.
+    """Open a NAOqi-shaped session: ``sim://NAME_OR_FILE`` in process or ``tcp://HOST:PORT``.
 
     See :func:`nao_teach.naoqi.client.connect`.
     """

@@ -95,10 +95,11 @@ def main(argv: list[str] | None = None) -> int:
             results.append(r)
             if not args.json:
                 mark = {True: "yes", False: "NO", None: ""}[r.met]
+                ratio = "" if r.ratio is None else f"{r.ratio:.1f}x"
                 print(
                     f"{r.name:<46} {_fmt(r.value, r.unit):>14}  {r.peer:<28} "
                     f"{_fmt(r.peer_value, r.unit):>14}  "
-                    f"{'' if r.ratio is None else f'{r.ratio:.1f}x':>8}  {r.goal:<22} {mark} {r.note}",
+                    f"{ratio:>8}  {r.goal:<22} {mark} {r.note}",
                     flush=True,
                 )
     if args.json:

@@ -82,7 +82,7 @@ def inverse(X_AB: ArrayLike) -> Array:
 
 
 def between(X_WA: ArrayLike, X_WB: ArrayLike) -> Array:
-    """Relative pose ``X_AB = X_WA⁻¹ ⊕ X_WB`` (3,): e.g. the odometry increment between two poses."""
+    """Relative pose ``X_AB = X_WA⁻¹ ⊕ X_WB`` (3,), e.g. the odometry increment between poses."""
     return compose(inverse(X_WA), X_WB)
 
 
