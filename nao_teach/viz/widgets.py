@@ -1,0 +1,216 @@
+"""ipywidgets controls that redraw, and the small helpers every notebook uses.
+
+* :func:`load_exercise` — import the student's ``exNN_topic.py`` from ``exercises/`` (or
+  ``solutions/``, or any folder), chosen by ``NAO_TEACH_IMPL``.
+* :func:`try_student` / :func:`attempt` — call a student's function; when it still raises
+  ``NotImplementedError`` print one friendly line and carry on (with the reference version when
+  one is given), so a notebook always runs to the end.
+* :func:`interactive_plot` — sliders that redraw a figure (``ipywidgets.interactive``); it works
+  headless (nbclient) and raises at once if the first drawing fails, instead of hiding the error
+  in the widget.
+* :func:`run_graded_tests` — the last cell of every notebook.
+"""
+
+from __future__ import annotations
+
+import functools
+import importlib.util
+import os
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+import ipywidgets
+import matplotlib.pyplot as plt
+
+__all__ = [
+    "repo_root",
+    "impl_name",
+    "load_exercise",
+    "try_student",
+    "attempt",
+    "not_attempted",
+    "interactive_plot",
+    "float_slider",
+    "int_slider",
+    "run_graded_tests",
+]
+
+
+def repo_root() -> Path:
+    """The project folder holding ``exercises/``, ``solutions/`` and ``notebooks/``.
+
+    Found from the package's location (an editable install), else the working directory's
+    parents; ``NAO_TEACH_ROOT`` overrides both.
+    """
+    env = os.environ.get("NAO_TEACH_ROOT")
+    if env:
+        return Path(env).resolve()
+    import nao_teach
+
+    candidates = [Path(nao_teach.__file__).resolve().parents[1], Path.cwd(), *Path.cwd().parents]
+    for c in candidates:
+        if (c / "exercises").is_dir() or (c / "solutions").is_dir():
+            return c
+    return candidates[0]
+
+
+def impl_name(impl: str | None = None) -> str:
+    """``impl``, else ``$NAO_TEACH_IMPL``, else ``"exercises"`` (what a student works on)."""
+    return impl or os.environ.get("NAO_TEACH_IMPL") or "exercises"
+
+
+def _impl_dir(impl: str) -> Path:
+    if impl in ("exercises", "solutions"):
+        return repo_root() / impl
+    p = Path(impl).expanduser()
+    return p if p.is_absolute() else (Path.cwd() / p).resolve()
+
+
+def load_exercise(module: str, impl: str | None = None, *, quiet: bool = False) -> ModuleType:
+    """Import ``module`` (``"ex01_motion"``, or just ``"ex01"``) from the chosen implementation.
+
+    Parameters
+    ----------
+    module : file stem in the implementation folder; a bare ``exNN`` picks ``exNN_*.py``
+    impl : ``"exercises"`` (default, via ``NAO_TEACH_IMPL``), ``"solutions"`` or a folder path
+
+    Raises
+    ------
+    FileNotFoundError naming the folder and the file looked for.
+    """
+    name = impl_name(impl)
+    folder = _impl_dir(name)
+    if not folder.is_dir():
+        raise FileNotFoundError(f"load_exercise: implementation folder {folder} does not exist")
+    path = folder / f"{module}.py"
+    if not path.is_file():
+        matches = sorted(folder.glob(f"{module}_*.py"))
+        if not matches:
+            raise FileNotFoundError(f"load_exercise: no {module}.py or {module}_*.py in {folder}")
+        path = matches[0]
+    # The folder goes on sys.path so that an exercise may import a sibling exercise.
+    if str(folder) not in sys.path:
+        sys.path.insert(0, str(folder))
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[path.stem] = mod
+    spec.loader.exec_module(mod)
+    if not quiet:
+        try:
+            shown = path.relative_to(repo_root())
+        except ValueError:
+            shown = path
+        print(f"Using {shown}  (NAO_TEACH_IMPL={name})")
+    return mod
+
+
+def not_attempted(fn: Callable, err: BaseException, *, fallback: bool) -> str:
+    """The one friendly line for a function that still raises NotImplementedError."""
+    name = getattr(fn, "__qualname__", repr(fn))
+    mod = getattr(fn, "__module__", "") or ""
+    where = f" in {mod}.py" if mod.startswith("ex") else ""
+    msg = str(err).strip() or "not implemented yet"
+    then = "showing the reference version for now." if fallback else "skipping this part for now."
+    return f"✋ {name}{where} is not written yet ({msg}) — {then}"
+
+
+def try_student(fn: Callable, *args: Any, fallback: Callable | None = None, **kwargs: Any) -> Any:
+    """``fn(*args, **kwargs)``; if it raises NotImplementedError, print one friendly line and
+    return ``fallback(*args, **kwargs)`` (or ``None`` without a fallback)."""
+    try:
+        return fn(*args, **kwargs)
+    except NotImplementedError as err:
+        print(not_attempted(fn, err, fallback=fallback is not None))
+        return fallback(*args, **kwargs) if fallback is not None else None
+
+
+def attempt(fn: Callable, fallback: Callable) -> Callable:
+    """A function that calls the student's ``fn`` and, while it is not attempted yet, the
+    ``fallback`` — printing the friendly line only once. Pass it to loops that call it often."""
+    said: list[bool] = []
+
+    @functools.wraps(fn)
+    def call(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return fn(*args, **kwargs)
+        except NotImplementedError as err:
+            if not said:
+                print(not_attempted(fn, err, fallback=True))
+                said.append(True)
+            return fallback(*args, **kwargs)
+
+    return call
+
+
+def float_slider(value: float, lo: float, hi: float, step: float, description: str = ""):
+    """A FloatSlider that redraws when released (not on every pixel of a drag)."""
+    return ipywidgets.FloatSlider(
+        value=value,
+        min=lo,
+        max=hi,
+        step=step,
+        description=description,
+        continuous_update=False,
+        style={"description_width": "initial"},
+    )
+
+
+def int_slider(value: int, lo: int, hi: int, step: int = 1, description: str = ""):
+    """An IntSlider that redraws when released."""
+    return ipywidgets.IntSlider(
+        value=value,
+        min=lo,
+        max=hi,
+        step=step,
+        description=description,
+        continuous_update=False,
+        style={"description_width": "initial"},
+    )
+
+
+def interactive_plot(
+    draw: Callable[..., Any],
+    *,
+    nrows: int = 1,
+    ncols: int = 1,
+    figsize: tuple[float, float] = (6.0, 4.0),
+    **controls: Any,
+) -> ipywidgets.interactive:
+    """Widgets (``controls``: sliders or ipywidgets abbreviations) redrawing ``draw(ax, **values)``
+    on a fresh figure (``ax`` is an array of Axes when ``nrows * ncols > 1``).
+
+    Returns the ``ipywidgets.interactive`` (display it, or leave it last in the cell). The first
+    drawing happens here; if it fails the error is raised here rather than hidden in the widget.
+    """
+    errors: list[BaseException] = []
+
+    def redraw(**values: Any) -> None:
+        fig, ax = plt.subplots(nrows, ncols, figsize=figsize)
+        try:
+            draw(ax, **values)
+            fig.tight_layout()
+            plt.show()
+        except Exception as err:  # remembered for the first drawing, then shown in the widget
+            errors.append(err)
+            plt.close(fig)
+            raise
+
+    w = ipywidgets.interactive(redraw, **controls)
+    if errors:
+        raise errors[0]
+    return w
+
+
+def run_graded_tests(exercise: str, impl: str | None = None) -> Any:
+    """Run ``exercise``'s graded tests (``nao_teach.grading.run_exercise_tests``) and print the
+    scoreboard. ``NAO_TEACH_SKIP_GRADING=1`` skips it (the test suite sets it when it executes
+    the notebooks, because the graded tests run on their own there)."""
+    if os.environ.get("NAO_TEACH_SKIP_GRADING") == "1":
+        print(f"(graded tests of {exercise} skipped: NAO_TEACH_SKIP_GRADING=1)")
+        return None
+    from nao_teach.grading import run_exercise_tests
+
+    return run_exercise_tests(exercise, impl=impl_name(impl))

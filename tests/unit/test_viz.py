@@ -1,0 +1,325 @@
+"""The viz layer draws what it should: artists counted, geometry of ellipses, wedges and scans."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+from matplotlib.patches import Circle, Ellipse, Rectangle, Wedge  # noqa: E402
+
+from nao_teach.geometry import rot2, transform_points  # noqa: E402
+from nao_teach.viz import animate as va  # noqa: E402
+from nao_teach.viz import plots as vp  # noqa: E402
+from nao_teach.viz import widgets as vwid  # noqa: E402
+from nao_teach.viz import world as vw  # noqa: E402
+
+pytestmark = pytest.mark.timeout(60)
+
+SCEN = {
+    "name": "t",
+    "walls": [[[0, 0], [4, 0]], [[4, 0], [4, 2]], [[4, 2], [0, 2]], [[0, 2], [0, 0]]],
+    "landmarks": [
+        {"id": 1, "shape": "circle", "center": [1.0, 1.5], "radius": 0.1},
+        {"id": 7, "shape": "box", "center": [3.0, 1.5], "size": [0.2, 0.1], "angle": 0.5},
+    ],
+    "obstacles": [{"shape": "circle", "center": [2.0, 1.0], "radius": 0.12, "movable": True}],
+    "robot": {"start": [0.5, 0.5, 0.0]},
+    "goal": [3.5, 0.5, 0.0],
+    "waypoints": [[1.5, 0.5], [2.5, 0.5]],
+}
+
+
+@pytest.fixture
+def ax():
+    fig, ax = plt.subplots()
+    yield ax
+    plt.close(fig)
+
+
+# ------------------------------------------------------------------ ellipses
+@pytest.mark.parametrize("n_sigma", [1.0, 2.0, 3.0])
+def test_ellipse_axes_are_scaled_sqrt_eigenvalues(ax, n_sigma):
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        A = rng.normal(size=(2, 2))
+        C = A @ A.T + 0.01 * np.eye(2)
+        e = vp.covariance_ellipse(ax, [1.0, 2.0], C, n_sigma=n_sigma)
+        lam, vec = np.linalg.eigh(C)
+        assert e.width == pytest.approx(2 * n_sigma * np.sqrt(lam[1]))
+        assert e.height == pytest.approx(2 * n_sigma * np.sqrt(lam[0]))
+        # the width axis lies along the major eigenvector (up to sign)
+        a = np.deg2rad(e.angle)
+        assert abs(np.dot([np.cos(a), np.sin(a)], vec[:, 1])) == pytest.approx(1.0)
+        assert e.center == pytest.approx((1.0, 2.0))
+    assert sum(isinstance(p, Ellipse) for p in ax.patches) == 5
+
+
+def test_ellipse_hand_worked_rotated_case():
+    R = rot2(np.deg2rad(30))
+    C = R @ np.diag([4.0, 1.0]) @ R.T
+    w, h, ang = vp.ellipse_params(C, n_sigma=2.0)
+    assert (w, h) == pytest.approx((8.0, 4.0))
+    assert ang % 180 == pytest.approx(30.0)
+
+
+def test_covariance_ellipse_uses_position_block_of_pose_covariance(ax):
+    P = np.diag([0.04, 0.01, 9.0])
+    e = vp.covariance_ellipse(ax, [0, 0, 1.0], P, n_sigma=1.0)
+    assert (e.width, e.height) == pytest.approx((0.4, 0.2))
+
+
+@pytest.mark.parametrize(
+    "cov, msg",
+    [
+        ([[1.0, 0.5], [0.0, 1.0]], "not symmetric"),
+        ([[1.0, 2.0], [2.0, 1.0]], "not positive semi-definite"),
+        ([[np.nan, 0], [0, 1]], "finite 2x2"),
+        ([1.0, 2.0], "finite 2x2"),
+    ],
+)
+def test_bad_covariance_is_named(cov, msg):
+    with pytest.raises(ValueError, match=msg):
+        vp.ellipse_params(cov)
+
+
+# ------------------------------------------------------------------ world
+def test_draw_world_counts_every_object(ax):
+    art = vw.draw_world(ax, SCEN)
+    assert len(art.walls) == 1 and len(art.walls[0].get_segments()) == 4
+    assert len(art.landmarks) == 2 and len(art.obstacles) == 1
+    assert [t.get_text() for t in art.labels] == ["L1", "L7"]
+    assert len(art.markers) == 3  # start, goal, waypoints
+    assert isinstance(art.landmarks[0], Circle) and art.landmarks[0].radius == 0.1
+    assert isinstance(art.landmarks[1], Rectangle)
+    # the box is drawn rotated about its centre: its corners match the scenario's
+    box = art.landmarks[1]
+    corners = box.get_patch_transform().transform([[0, 0], [1, 0], [1, 1], [0, 1]])
+    assert corners.mean(axis=0) == pytest.approx([3.0, 1.5])
+    assert box.get_hatch() is None and art.obstacles[0].get_hatch() == "//"  # movable hatched
+    assert art.count() == 1 + 2 + 1 + 2 + 3
+
+
+def test_draw_world_from_name_scenario_and_live_world_agree(ax):
+    pytest.importorskip("pymunk")
+    from nao_teach.sim.world import World, load_scenario
+
+    scen = load_scenario("aisl_lab")
+    a = vw.draw_world(ax, "aisl_lab")
+    b = vw.draw_world(ax, scen)
+    c = vw.draw_world(ax, World(scen, seed=0))
+    for x in (a, b, c):
+        assert len(x.landmarks) == len(scen.landmarks)
+        assert len(x.obstacles) == len(scen.obstacles)
+        assert len(x.walls[0].get_segments()) == len(scen.walls)
+
+
+def test_draw_world_rejects_other_things(ax):
+    with pytest.raises(TypeError, match="draw_world"):
+        vw.draw_world(ax, 42)
+    bad = dict(SCEN, landmarks=[{"id": 1, "shape": "triangle", "center": [0, 0]}])
+    with pytest.raises(ValueError, match="unknown shape 'triangle'"):
+        vw.draw_world(ax, bad)
+
+
+def test_world_axes_limits_cover_walls(ax):
+    vw.world_axes(SCEN, ax=ax, margin=0.5)
+    assert ax.get_xlim() == pytest.approx((-0.5, 4.5))
+    assert ax.get_ylim() == pytest.approx((-0.5, 2.5))
+    assert ax.get_aspect() == 1.0
+
+
+def test_draw_robot_disc_and_heading(ax):
+    disc, line = vw.draw_robot(ax, [1.0, 2.0, np.pi / 2], radius=0.2)
+    assert disc.center == pytest.approx((1.0, 2.0)) and disc.radius == 0.2
+    x, y = line.get_data()
+    assert np.arctan2(y[1] - y[0], x[1] - x[0]) == pytest.approx(np.pi / 2)
+    with pytest.raises(ValueError, match=r"draw_robot: expected a finite pose"):
+        vw.draw_robot(ax, [1.0, 2.0])
+
+
+def test_scan_points_from_laser_rows():
+    rows = [[1000, 0.0, 1000, 0], [500, 1.0, 270, 421], [0, 0, 0, 0], [0, 0, 0, 0]]
+    p = vw.scan_points(rows)
+    assert p == pytest.approx(np.array([[1.0, 0.0], [0.27, 0.421]]))
+    assert vw.scan_points(np.zeros((0, 2))).shape == (0, 2)
+    with pytest.raises(ValueError, match=r"\(N, 4\) laser rows"):
+        vw.scan_points(np.zeros((3, 3)))
+
+
+def test_draw_scan_places_points_in_world(ax):
+    X = [1.0, 1.0, np.pi / 2]
+    p_R = np.array([[1.0, 0.0], [0.5, -0.5]])
+    sc, beams = vw.draw_scan(ax, X, p_R, beams=True)
+    assert np.asarray(sc.get_offsets()) == pytest.approx(np.array([[1.0, 2.0], [1.5, 1.5]]))
+    assert isinstance(beams, LineCollection) and len(beams.get_segments()) == 2
+
+
+def test_camera_fov_and_sonar_wedges(ax):
+    w = vw.draw_camera_fov(ax, [0, 0, np.pi / 2], range_m=1.5)
+    assert isinstance(w, Wedge) and w.r == 1.5
+    assert (w.theta1, w.theta2) == pytest.approx((90 - 60.9 / 2, 90 + 60.9 / 2))
+    left, right = vw.draw_sonar(ax, [0, 0, 0], 0.8, 1.2, aim=np.deg2rad(20), cone=np.deg2rad(60))
+    assert (left.r, right.r) == (0.8, 1.2)
+    assert (left.theta1, left.theta2) == pytest.approx((-10, 50))
+    assert (right.theta1, right.theta2) == pytest.approx((-50, 10))
+    with pytest.raises(ValueError, match="draw_sonar"):
+        vw.draw_sonar(ax, [0, 0, 0], float("inf"), 1.0)
+
+
+# ------------------------------------------------------------------ plots
+def test_plot_trajectory_ellipses_every_k_and_last(ax):
+    P = np.column_stack([np.linspace(0, 1, 25), np.zeros(25), np.zeros(25)])
+    C = np.array([np.eye(3) * (0.01 + 0.001 * i) for i in range(25)])
+    out = vp.plot_trajectory(ax, P, covs=C, every=10)
+    assert len(out["ellipses"]) == 4  # poses 0, 10, 20 and the last (24)
+    assert out["ellipses"][-1].center == pytest.approx((1.0, 0.0))
+    assert out["line"].get_xydata() == pytest.approx(P[:, :2])
+    with pytest.raises(ValueError, match="25 poses but 3 covariances"):
+        vp.plot_trajectory(ax, P, covs=C[:3])
+
+
+def test_plot_trajectories_legend(ax):
+    P = np.zeros((5, 3))
+    out = vp.plot_trajectories(ax, {"truth": P, "odometry": P + 1, "EKF": P + 2})
+    assert set(out) == {"truth", "odometry", "EKF"}
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["truth", "odometry", "EKF"]
+
+
+def test_plot_clusters_colours_and_means(ax):
+    X = np.array([[0, 0], [0, 0.1], [5, 5], [5, 5.1]], dtype=float)
+    lab = np.array([0, 0, 1, 1])
+    out = vp.plot_clusters(ax, X, lab, centers=[[0, 0.05], [5, 5.05]])
+    assert len(out["points"].get_offsets()) == 4
+    fc = out["points"].to_rgba(out["points"].get_array())
+    assert np.allclose(fc[0], fc[1]) and not np.allclose(fc[0], fc[2])
+    assert np.asarray(out["centers"].get_offsets()) == pytest.approx(
+        np.array([[0, 0.05], [5, 5.05]])
+    )
+    with pytest.raises(ValueError, match="4 points but 3 labels"):
+        vp.plot_clusters(ax, X, lab[:3])
+
+
+def test_plot_laser_rows_skips_packed_rows(ax):
+    rows = [[1500, 0.5, 0, 0], [0, 0, 0, 0]]
+    sc = vp.plot_laser_rows(ax, rows)
+    assert np.asarray(sc.get_offsets()) == pytest.approx(np.array([[np.rad2deg(0.5), 1.5]]))
+
+
+def test_plot_response_reference_and_band(ax):
+    t = np.linspace(0, 10, 11)
+    out = vp.plot_response(ax, t, 1 - np.exp(-t), reference=1.0, threshold=0.05)
+    assert out["reference"].get_ydata() == pytest.approx(np.ones(11))
+    verts = out["band"].get_paths()[0].vertices
+    assert verts[:, 1].min() == pytest.approx(0.95) and verts[:, 1].max() == pytest.approx(1.05)
+    with pytest.raises(ValueError, match="plot_response"):
+        vp.plot_response(ax, t, np.zeros(5))
+
+
+def test_chi2_bounds_match_tables():
+    lo, hi = vp.chi2_bounds(2, 1, 0.95)
+    assert (lo, hi) == pytest.approx((0.0506, 7.378), abs=1e-3)
+    lo, hi = vp.chi2_bounds(3, 50, 0.95)  # mean NEES of 50 runs, 3-dof state
+    assert (lo, hi) == pytest.approx((2.36, 3.72), abs=0.01)
+
+
+def test_plot_consistency_share_inside(ax):
+    v = np.array([0.01, 1.0, 2.0, 100.0])  # dof 2: bounds 0.05..7.38 -> 2 of 4 inside
+    out = vp.plot_consistency(ax, np.arange(4), v, dof=2)
+    assert out["inside"] == pytest.approx(0.5)
+    assert "50%" in ax.get_title()
+
+
+def test_plot_kalman_and_errors(ax):
+    t = np.arange(5.0)
+    out = vp.plot_kalman_1d(ax, t, t, t + 0.1, t, np.full(5, 0.25))
+    verts = out["band"].get_paths()[0].vertices
+    assert (verts[:, 1] - np.interp(verts[:, 0], t, t)).max() == pytest.approx(1.0)  # 2*sqrt(.25)
+    e = vp.plot_errors(ax, t, np.zeros(5), np.ones(5), n_sigma=3)
+    assert e["upper"].get_ydata() == pytest.approx(np.full(5, 3.0))
+
+
+def test_plot_image_marks_detection_at_pixel(ax):
+    img = np.zeros((120, 160, 3), np.uint8)
+    hfov = vw.NAO_HFOV
+    out = vp.plot_image(ax, img, [[0.0, 0.0, 0.1, 0.1, 0.0, 64], [hfov / 4, 0.0, 0.1, 0.1, 0, 3]])
+    assert len(out["marks"]) == 2
+    assert out["marks"][0].center == pytest.approx((80, 60))
+    assert out["marks"][1].center == pytest.approx((40, 60))  # alpha > 0 is to the left
+    assert [t.get_text() for t in out["labels"]] == ["#64", "#3"]
+    with pytest.raises(ValueError, match=r"\(H, W, 3\) image"):
+        vp.plot_image(ax, np.zeros((4, 4)))
+
+
+# ------------------------------------------------------------------ animation
+def test_animation_frames_and_robot_motion():
+    n = 30
+    T = np.column_stack([np.linspace(0, 2, n), np.zeros(n), np.zeros(n)])
+    C = np.tile(np.eye(3) * 0.01, (n, 1, 1))
+    scans = [np.array([[1.0, 0.0]])] * n
+    anim = va.animate_run(SCEN, T, est_poses=T, covs=C, scans=scans, max_frames=7, dpi=40)
+    idx = va.frame_indices(n, 7)
+    assert len(idx) == 7 and idx[0] == 0 and idx[-1] == n - 1
+    arts = anim._func(3)  # the frame function moves the robot to the frame's pose
+    assert arts[0].center == pytest.approx(tuple(T[idx[3], :2]))
+    ell = next(a for a in arts if type(a) is Ellipse)
+    assert ell.width == pytest.approx(2 * 2 * 0.1)
+    sc = arts[-1]
+    assert np.asarray(sc.get_offsets()) == pytest.approx(transform_points(T[idx[3]], [[1.0, 0.0]]))
+    html = va.to_jshtml(anim)
+    assert "<script" in html and html.count("frames[") >= 7
+    with pytest.raises(ValueError, match="30 poses but 2 scans"):
+        va.animate_run(SCEN, T, scans=scans[:2])
+
+
+# ------------------------------------------------------------------ widgets and helpers
+def _stub(x):
+    raise NotImplementedError("Exercise 99.1: write me")
+
+
+def test_try_student_friendly_line_and_fallback(capsys):
+    assert vwid.try_student(_stub, 2, fallback=lambda x: x * 10) == 20
+    line = capsys.readouterr().out.strip()
+    assert line.count("\n") == 0 and "_stub" in line and "Exercise 99.1" in line
+    assert vwid.try_student(_stub, 2) is None
+    assert "skipping" in capsys.readouterr().out
+    assert vwid.try_student(lambda x: x + 1, 2) == 3
+
+
+def test_attempt_says_it_once(capsys):
+    f = vwid.attempt(_stub, lambda x: -x)
+    assert [f(i) for i in range(3)] == [0, -1, -2]
+    assert capsys.readouterr().out.count("not written yet") == 1
+
+
+def test_interactive_plot_draws_and_redraws():
+    calls = []
+    w = vwid.interactive_plot(
+        lambda ax, k: calls.append((type(ax).__name__, k)), k=vwid.int_slider(3, 1, 8)
+    )
+    assert calls == [("Axes", 3)]
+    slider = w.children[0]
+    slider.value = 5
+    assert calls[-1] == ("Axes", 5)
+    with pytest.raises(ZeroDivisionError):
+        vwid.interactive_plot(lambda ax, k: 1 / 0, k=vwid.float_slider(0.5, 0, 1, 0.1))
+
+
+def test_load_exercise_from_folder(tmp_path, monkeypatch, capsys):
+    (tmp_path / "ex99_demo.py").write_text("def f():\n    return 42\n")
+    mod = vwid.load_exercise("ex99", impl=str(tmp_path))
+    assert mod.f() == 42 and "ex99_demo.py" in capsys.readouterr().out
+    with pytest.raises(FileNotFoundError, match="no ex98.py or ex98_"):
+        vwid.load_exercise("ex98", impl=str(tmp_path))
+    monkeypatch.setenv("NAO_TEACH_IMPL", str(tmp_path))
+    assert vwid.impl_name() == str(tmp_path)
+
+
+def test_run_graded_tests_can_be_skipped(monkeypatch, capsys):
+    monkeypatch.setenv("NAO_TEACH_SKIP_GRADING", "1")
+    assert vwid.run_graded_tests("ex01") is None
+    assert "skipped" in capsys.readouterr().out
