@@ -1,0 +1,198 @@
+"""The paper's sonar avoidance reflex (Wen et al. 2014, §3.3) and its stateful version.
+
+The paper calls ``ALNavigation.moveTo``, which walks forward and, when an obstacle enters the
+sonars' security area (0.3 m), stops and turns by an angle, then walks on. Two forms here:
+
+* :func:`avoid` — the reflex as one memoryless decision per sonar reading (exercise 07): if
+  either sonar distance is below ``security``, stop (``vx = 0``) and turn away from the nearer
+  side (``vtheta > 0`` turns left, i.e. when the right sonar is the nearer); else walk forward.
+* :class:`StopAndTurn` — the behaviour as ``ALNavigation.moveTo`` shows it over time: a small
+  state machine (walk → stop → turn by ``turn_angle`` → walk ``clear_distance`` → hand back to
+  the path follower), measuring its turn and walk on the robot's own odometry so it does not
+  depend on the speeds it asked for being the speeds it got.
+
+The stopping distance of the reflex is what the robot covers between an echo inside the
+security distance and standing still: one sonar period at walking speed plus the walk's own
+deceleration. The robot therefore gets no nearer than ``security - stopping_distance``
+(tested in the simulator).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+
+from nao_teach.geometry import wrap_angle
+
+__all__ = ["avoid", "AvoidanceConfig", "AvoidState", "StopAndTurn", "stopping_distance"]
+
+
+def avoid(
+    sonar_left: float,
+    sonar_right: float,
+    security: float = 0.3,
+    forward: float = 0.1,
+    turn_rate: float = 0.5,
+) -> tuple[float, float]:
+    """The paper's avoidance reflex for one sonar reading (§3.3).
+
+    Parameters
+    ----------
+    sonar_left, sonar_right : float
+        Distances from the left and right sonars to the nearest echo [m] (NAO v4: 0.25–2.55 m;
+        ``inf`` or a large value for no echo).
+    security : float
+        Security distance [m] (paper: 0.3 m), > 0.
+    forward : float
+        Forward speed when the way is clear [m/s] (the paper's U0 = 0.1).
+    turn_rate : float
+        Turning rate magnitude when an obstacle is inside the security distance [rad/s].
+
+    Returns
+    -------
+    vx : float
+        Forward speed [m/s]: 0 when stopping, ``forward`` otherwise.
+    vtheta : float
+        Turn rate [rad/s], > 0 turns left (counter-clockwise): away from the nearer side;
+        0 when the way is clear. A tie turns left.
+
+    Raises
+    ------
+    ValueError
+        For a NaN distance or a security distance that is not > 0.
+
+    Examples
+    --------
+    >>> avoid(1.0, 0.2)      # obstacle on the right: stop, turn left
+    (0.0, 0.5)
+    >>> avoid(0.2, 1.0)      # on the left: turn right
+    (0.0, -0.5)
+    >>> avoid(1.0, 1.0)
+    (0.1, 0.0)
+    """
+    if np.isnan(sonar_left) or np.isnan(sonar_right):
+        raise ValueError(f"avoid: sonar distances must not be NaN, got {sonar_left}, {sonar_right}")
+    if not security > 0:
+        raise ValueError(f"avoid: security distance must be > 0, got {security}")
+    if min(sonar_left, sonar_right) < security:
+        turn = turn_rate if sonar_right <= sonar_left else -turn_rate
+        return 0.0, float(turn)
+    return float(forward), 0.0
+
+
+def stopping_distance(speed: float = 0.1, period: float = 0.1, decel_time: float = 0.2) -> float:
+    """Distance the robot still walks after an echo enters the security distance [m].
+
+    One sensing/control ``period`` [s] of latency plus ``decel_time`` [s] for the walk to stop
+    (a NAO finishes its current step), both at ``speed`` [m/s].
+    """
+    return float(speed) * (float(period) + float(decel_time))
+
+
+class AvoidState(str, Enum):
+    """States of :class:`StopAndTurn`."""
+
+    IDLE = "idle"  # not avoiding: the path follower drives
+    TURN = "turn"  # stopped, turning in place away from the obstacle
+    CLEAR = "clear"  # walking straight on to get past it
+
+
+@dataclass(frozen=True)
+class AvoidanceConfig:
+    """Settings of the stop-and-turn reflex.
+
+    ``security`` [m] sonar security distance (paper 0.3); ``turn_angle`` [rad] turned per
+    trigger; ``turn_rate`` [rad/s]; ``clear_distance`` [m] walked straight after turning;
+    ``forward`` [m/s] speed while clearing; ``max_triggers`` a cap on consecutive triggers
+    before the behaviour reports itself stuck.
+    """
+
+    security: float = 0.3
+    turn_angle: float = 0.7
+    turn_rate: float = 0.5
+    clear_distance: float = 0.35
+    forward: float = 0.1
+    max_triggers: int = 12
+
+    def __post_init__(self) -> None:
+        for name in ("security", "turn_angle", "turn_rate", "forward"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"AvoidanceConfig.{name}: must be > 0, got {getattr(self, name)}")
+        if not self.clear_distance >= 0:
+            raise ValueError(
+                f"AvoidanceConfig.clear_distance: must be >= 0, got {self.clear_distance}"
+            )
+
+
+class StopAndTurn:
+    """``ALNavigation.moveTo``'s reflex as a state machine over sonar readings and odometry.
+
+    Call :meth:`step` every control period with the two sonar distances [m] and the robot's
+    odometry pose ``X_odo`` (3,) [m, m, rad] (any consistent frame). It returns a velocity
+    command ``(vx, vy, wz)`` in R while it is avoiding, or ``None`` when the way is clear and
+    the caller's own controller should drive.
+    """
+
+    def __init__(self, config: AvoidanceConfig | None = None) -> None:
+        self.config = config or AvoidanceConfig()
+        self.state = AvoidState.IDLE
+        self.triggers = 0  # consecutive triggers without a completed clear walk
+        self.total_triggers = 0
+        self._turn_sign = 1.0
+        self._turned = 0.0
+        self._last_theta = 0.0
+        self._start_xy = np.zeros(2)
+
+    @property
+    def active(self) -> bool:
+        """True while the reflex (not the path follower) drives."""
+        return self.state is not AvoidState.IDLE
+
+    @property
+    def stuck(self) -> bool:
+        """True when it has triggered ``max_triggers`` times in a row without getting clear."""
+        return self.triggers >= self.config.max_triggers
+
+    def blocked(self, sonar_left: float, sonar_right: float) -> bool:
+        """Is an echo inside the security distance?"""
+        return min(sonar_left, sonar_right) < self.config.security
+
+    def step(
+        self, sonar_left: float, sonar_right: float, X_odo
+    ) -> tuple[float, float, float] | None:
+        """One control period; see the class docstring."""
+        c = self.config
+        X = np.asarray(X_odo, dtype=float)
+        if self.state is AvoidState.IDLE or self.state is AvoidState.CLEAR:
+            if self.blocked(sonar_left, sonar_right):
+                # Stop and choose the turn away from the nearer side (the paper's reflex).
+                _, vth = avoid(sonar_left, sonar_right, c.security, 0.0, c.turn_rate)
+                self._turn_sign = float(np.sign(vth)) or 1.0
+                self.state = AvoidState.TURN
+                self._turned = 0.0
+                self._last_theta = float(X[2])
+                self.triggers += 1
+                self.total_triggers += 1
+                return (0.0, 0.0, self._turn_sign * c.turn_rate)
+        if self.state is AvoidState.TURN:
+            self._turned += abs(float(wrap_angle(X[2] - self._last_theta)))
+            self._last_theta = float(X[2])
+            if self._turned < c.turn_angle:
+                return (0.0, 0.0, self._turn_sign * c.turn_rate)
+            if self.blocked(sonar_left, sonar_right):
+                # Still blocked: keep turning another turn_angle (counts as a new trigger, so
+                # a robot boxed in reports itself stuck instead of spinning for ever).
+                self._turned = 0.0
+                self.triggers += 1
+                self.total_triggers += 1
+                return (0.0, 0.0, self._turn_sign * c.turn_rate)
+            self.state = AvoidState.CLEAR
+            self._start_xy = X[:2].copy()
+        if self.state is AvoidState.CLEAR:
+            if np.hypot(*(X[:2] - self._start_xy)) < c.clear_distance:
+                return (c.forward, 0.0, 0.0)
+            self.state = AvoidState.IDLE
+            self.triggers = 0
+        return None

@@ -1,0 +1,375 @@
+"""The paper's PI closed-loop controller (Wen et al. 2014, §2.3, Fig. 3, Table 3).
+
+The printed law, for an error ``e`` between where the robot should be and where the EKF says it
+is::
+
+    if |e| > eps:  U = kp * (e + (T / Ti) * sum(e))
+    else:          U = U0                         (the constant input, U0 = 0.1)
+
+with ``kp = 0.8``, ``Ti = 5.5`` s, ``U0 = 0.1`` (Table 3), ``T`` the control period [s] and
+``eps`` a user threshold. :func:`pi_step` is that law, one step at a time; the running sum
+``integral`` is Σe *including* the current step and is accumulated on both branches (the paper
+sums every error it has seen). Beyond the paper, and switched off by default so that the plain
+function is the paper's law:
+
+* **output limits** — ``u_min``/``u_max`` clip ``U`` (e.g. to NAO's walk limits,
+  :data:`NAO_WALK_LIMITS`);
+* **anti-windup** by conditional integration ("clamping"): when the unclipped output saturates
+  and the error would push it further into saturation, this step's error is *not* added to the
+  sum. Without it, a long saturated walk piles up Σe and the robot overshoots its goal.
+
+How the mission applies the law (one :class:`PIController` per axis, errors between the
+reference path and the EKF estimate, see :func:`path_errors`):
+
+* **along-track** ``e_s`` = path length still to go from the estimate's projection to the goal
+  [m] → forward speed ``vx`` [m/s], clipped to ``[0, U0]``. The paper's ``U0 = 0.1`` is the
+  *nominal forward command*: the open-loop runs walk at ``vx = U0`` throughout, and in closed
+  loop it is the cruise speed, because far from the goal ``kp * e_s`` exceeds it and is clipped
+  back to it. Inside the dead band (``|e_s| <= eps``) the printed law would command ``U0``
+  again; the mission has arrived there and stops instead.
+* **cross-track** ``e_y`` = signed lateral offset of the path from the estimate, in R (left
+  positive) [m] → sideways speed ``vy`` [m/s] (NAO walks sideways). ``U0 = 0``: inside the dead
+  band no correction.
+* **heading** ``e_θ`` = wrapped path direction minus estimated heading [rad] → turn rate ``wz``
+  [rad/s]. ``U0 = 0`` likewise.
+
+Examples
+--------
+>>> u, s = pi_step(0.5, 0.0)          # |e| > eps: PI branch, Σe = 0.5
+>>> round(u, 6), s
+(0.407273, 0.5)
+>>> pi_step(0.01, 0.5)                # |e| <= eps: U = U0, the sum still grows
+(0.1, 0.51)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from nao_teach.geometry import wrap_angle
+
+__all__ = [
+    "PIConfig",
+    "PIController",
+    "WalkVelocityLimits",
+    "NAO_WALK_LIMITS",
+    "pi_step",
+    "path_errors",
+    "PathErrors",
+    "PathFollowerConfig",
+    "PathFollower",
+]
+
+
+@dataclass(frozen=True)
+class WalkVelocityLimits:
+    """NAO's walk limits as velocities in R (DESIGN §4: top speed about 0.1 m/s forward).
+
+    ``vx`` [m/s] forward, ``vy`` [m/s] sideways, ``wz`` [rad/s] turning. MaxStepY = 0.16 m
+    includes the feet's own separation (~0.09 m), so sideways walking is about half as fast as
+    forward; MaxStepTheta = 0.524 rad per step at ~1 step/s gives the turn rate.
+    """
+
+    vx: float = 0.1
+    vy: float = 0.05
+    wz: float = 0.5
+
+
+#: Default walk limits used to clip controller outputs.
+NAO_WALK_LIMITS = WalkVelocityLimits()
+
+
+def pi_step(
+    e,
+    integral,
+    kp: float = 0.8,
+    Ti: float = 5.5,
+    T: float = 0.1,
+    eps: float = 0.05,
+    u0=0.1,
+    *,
+    u_min=None,
+    u_max=None,
+    anti_windup: bool = False,
+):
+    """One step of the paper's PI law (§2.3), optionally clipped and with anti-windup.
+
+    Parameters
+    ----------
+    e : float or (n,) array
+        Error ``x_ref - x_est`` this step (units of the controlled axis, e.g. m or rad).
+        Arrays are handled element-wise (one controller per element).
+    integral : float or (n,) array
+        Σe of the previous steps (same units as ``e``).
+    kp : float
+        Proportional gain (Table 3: 0.8), output units per error unit.
+    Ti : float
+        Integral time [s] (Table 3: 5.5), > 0.
+    T : float
+        Control period [s], > 0.
+    eps : float
+        Threshold ε (≥ 0): the PI branch runs when ``|e| > eps``.
+    u0 : float or (n,) array
+        The constant output of the dead band (Table 3: 0.1).
+    u_min, u_max : float, array or None
+        Output limits (``None``: unbounded). Applied to both branches.
+    anti_windup : bool
+        If True, skip this step's error in Σe when the unclipped PI output is saturated and the
+        error has the sign that drives it further out (conditional integration).
+
+    Returns
+    -------
+    u : float or (n,) array
+        Output ``U``.
+    integral : float or (n,) array
+        The new Σe, including this step's ``e`` (unless anti-windup held it).
+
+    Raises
+    ------
+    ValueError
+        If ``e`` or ``integral`` is not finite, or ``Ti``/``T`` not > 0, or ``eps`` < 0.
+    """
+    if not (Ti > 0 and T > 0):
+        raise ValueError(f"pi_step: Ti and T must be > 0, got Ti={Ti!r}, T={T!r}")
+    if not eps >= 0:
+        raise ValueError(f"pi_step: eps must be >= 0, got {eps!r}")
+    scalar = np.ndim(e) == 0 and np.ndim(integral) == 0 and np.ndim(u0) == 0
+    e_a = np.asarray(e, dtype=float)
+    s_prev = np.asarray(integral, dtype=float)
+    if not (np.all(np.isfinite(e_a)) and np.all(np.isfinite(s_prev))):
+        raise ValueError(
+            f"pi_step: error and integral must be finite, got e={e!r}, sum={integral!r}"
+        )
+    lo = -np.inf if u_min is None else np.asarray(u_min, dtype=float)
+    hi = np.inf if u_max is None else np.asarray(u_max, dtype=float)
+
+    s_new = s_prev + e_a  # Σe including this step
+    active = np.abs(e_a) > eps
+    u_raw = kp * (e_a + (T / Ti) * s_new)
+    if anti_windup:
+        # Conditional integration: do not integrate when saturated in the direction of e.
+        wind = ((u_raw > hi) & (e_a * kp > 0)) | ((u_raw < lo) & (e_a * kp < 0))
+        s_new = np.where(active & wind, s_prev, s_new)
+        u_raw = kp * (e_a + (T / Ti) * s_new)
+    u = np.where(active, u_raw, np.asarray(u0, dtype=float))
+    u = np.clip(u, lo, hi)
+    if scalar:
+        return float(u), float(s_new)
+    return u, s_new
+
+
+@dataclass(frozen=True)
+class PIConfig:
+    """Settings of one PI axis (paper Table 3 defaults).
+
+    ``kp`` gain, ``Ti`` [s], ``T`` control period [s], ``eps`` threshold, ``u0`` dead-band
+    output, ``u_min``/``u_max`` output limits (None = unbounded), ``anti_windup`` switch.
+    """
+
+    kp: float = 0.8
+    Ti: float = 5.5
+    T: float = 0.1
+    eps: float = 0.05
+    u0: float = 0.1
+    u_min: float | None = None
+    u_max: float | None = None
+    anti_windup: bool = False
+
+    def __post_init__(self) -> None:
+        if not (self.Ti > 0 and self.T > 0):
+            raise ValueError(f"PIConfig: Ti and T must be > 0, got Ti={self.Ti}, T={self.T}")
+        if not self.eps >= 0:
+            raise ValueError(f"PIConfig: eps must be >= 0, got {self.eps}")
+        if self.u_min is not None and self.u_max is not None and self.u_min > self.u_max:
+            raise ValueError(f"PIConfig: u_min {self.u_min} > u_max {self.u_max}")
+
+
+@dataclass
+class PIController:
+    """A PI axis with its running sum: a thin stateful wrapper around :func:`pi_step`.
+
+    Examples
+    --------
+    >>> c = PIController(PIConfig(eps=0.0, u_max=0.1, anti_windup=True))
+    >>> c.step(2.0)      # saturated: clipped to 0.1, and Σe not grown
+    0.1
+    >>> c.integral
+    0.0
+    """
+
+    config: PIConfig = field(default_factory=PIConfig)
+    integral: float = 0.0
+
+    def step(self, e: float) -> float:
+        """Output ``U`` for error ``e`` (updates the running sum)."""
+        c = self.config
+        u, self.integral = pi_step(
+            e,
+            self.integral,
+            kp=c.kp,
+            Ti=c.Ti,
+            T=c.T,
+            eps=c.eps,
+            u0=c.u0,
+            u_min=c.u_min,
+            u_max=c.u_max,
+            anti_windup=c.anti_windup,
+        )
+        return u
+
+    def reset(self) -> None:
+        """Forget the running sum (e.g. after an avoidance manoeuvre)."""
+        self.integral = 0.0
+
+
+# --------------------------------------------------------------------------- path errors
+
+
+@dataclass(frozen=True)
+class PathErrors:
+    """Errors of an estimated pose against a reference polyline.
+
+    ``along`` [m]: path length still to go from the projection to the end; ``cross`` [m]:
+    signed lateral offset of the path from the robot, in R (left positive), i.e. the sideways
+    move that would put the robot on the path; ``heading`` [rad]: path direction at the
+    look-ahead point minus robot heading, wrapped; ``s`` [m]: arc length of the projection;
+    ``segment``: index of the segment projected on; ``distance`` [m]: unsigned distance to path.
+    """
+
+    along: float
+    cross: float
+    heading: float
+    s: float
+    segment: int
+    distance: float
+
+
+def _as_path(path) -> np.ndarray:
+    P = np.asarray(path, dtype=float)
+    if P.ndim != 2 or P.shape[1] != 2 or len(P) < 2:
+        raise ValueError(f"path must be (K>=2, 2) points, got shape {P.shape}")
+    if not np.all(np.isfinite(P)):
+        raise ValueError("path has non-finite points")
+    return P
+
+
+def path_errors(X_WR, path, lookahead: float = 0.0, s_min: float = 0.0) -> PathErrors:
+    """Along-track, cross-track and heading errors of pose ``X_WR`` against a polyline.
+
+    Parameters
+    ----------
+    X_WR : (3,) estimated robot pose in W [m, m, rad]
+    path : (K, 2) reference polyline in W [m], K >= 2 (start ... goal)
+    lookahead : float
+        The heading reference is the path direction at arc length ``s + lookahead`` [m].
+    s_min : float
+        Only project onto the part of the path beyond this arc length [m] (monotone progress,
+        so a path that comes back on itself is not short-cut).
+
+    Returns
+    -------
+    PathErrors
+    """
+    X = np.asarray(X_WR, dtype=float)
+    P = _as_path(path)
+    a, b = P[:-1], P[1:]
+    d = b - a
+    seg_len = np.hypot(d[:, 0], d[:, 1])
+    keep = seg_len > 1e-9
+    if not np.any(keep):
+        raise ValueError("path has zero length")
+    a, d, seg_len = a[keep], d[keep], seg_len[keep]
+    s0 = np.concatenate([[0.0], np.cumsum(seg_len)[:-1]])
+    total = float(np.sum(seg_len))
+    t = np.clip(np.einsum("ij,ij->i", X[:2] - a, d) / seg_len**2, 0.0, 1.0)
+    s_proj = s0 + t * seg_len
+    # Respect monotone progress: clamp each segment's projection to s >= s_min.
+    s_proj = np.maximum(s_proj, np.minimum(s_min, s0 + seg_len))
+    t = (s_proj - s0) / seg_len
+    foot = a + t[:, None] * d
+    dist = np.hypot(*(X[:2] - foot).T)
+    j = int(np.argmin(dist))
+    s = float(s_proj[j])
+    u_dir = d[j] / seg_len[j]
+    off = X[:2] - foot[j]
+    # Signed offset of the path from the robot, expressed in R's y axis (left positive).
+    p_R = -off  # vector robot -> foot in W
+    c, sn = np.cos(X[2]), np.sin(X[2])
+    cross = float(-sn * p_R[0] + c * p_R[1])
+    # Along the path beyond the end: negative along-track error (overshoot).
+    along = total - s
+    if j == len(a) - 1 and t[j] >= 1.0:
+        along -= float(np.dot(off, u_dir))
+    # Heading reference at the look-ahead arc length.
+    s_la = min(s + max(lookahead, 0.0), total)
+    k = int(np.clip(np.searchsorted(s0, s_la, side="right") - 1, 0, len(a) - 1))
+    psi = float(np.arctan2(d[k, 1], d[k, 0]))
+    heading = float(wrap_angle(psi - X[2]))
+    return PathErrors(
+        along=float(along), cross=cross, heading=heading, s=s, segment=j, distance=float(dist[j])
+    )
+
+
+@dataclass(frozen=True)
+class PathFollowerConfig:
+    """The three PI axes of the mission's path follower and their output limits.
+
+    ``along``/``cross``/``heading`` are :class:`PIConfig` for ``vx``, ``vy``, ``wz``; their
+    ``T`` is overwritten by ``period``. ``limits`` are the walk limits (outputs are clipped to
+    them). ``lookahead`` [m] for the heading reference; ``aim_gain`` [rad/m] turns the robot
+    toward the path when the lateral error is large (``heading_ref += atan(aim_gain*e_y)``).
+    ``u0`` is the paper's constant input (nominal forward speed, m/s).
+    """
+
+    period: float = 0.1
+    u0: float = 0.1
+    along: PIConfig = PIConfig(eps=0.02, u0=0.0, anti_windup=True)
+    cross: PIConfig = PIConfig(kp=0.8, eps=0.01, u0=0.0, anti_windup=True)
+    heading: PIConfig = PIConfig(kp=0.8, eps=0.02, u0=0.0, anti_windup=True)
+    limits: WalkVelocityLimits = NAO_WALK_LIMITS
+    lookahead: float = 0.15
+    aim_gain: float = 1.5
+
+
+class PathFollower:
+    """Closed-loop path following with one paper PI law per axis (along, cross, heading).
+
+    ``command(X_WR_est)`` returns ``(vx, vy, wz)`` in R (m/s, m/s, rad/s) and the
+    :class:`PathErrors` it used. See the module docstring for how ``U0`` maps to each axis.
+    """
+
+    def __init__(self, path, config: PathFollowerConfig | None = None) -> None:
+        self.path = _as_path(path)
+        self.config = config or PathFollowerConfig()
+        c = self.config
+        lim = c.limits
+        self.along = PIController(replace(c.along, T=c.period, u_min=0.0, u_max=min(c.u0, lim.vx)))
+        self.cross = PIController(replace(c.cross, T=c.period, u_min=-lim.vy, u_max=lim.vy))
+        self.heading = PIController(replace(c.heading, T=c.period, u_min=-lim.wz, u_max=lim.wz))
+        self.s_progress = 0.0
+
+    def reset(self) -> None:
+        """Forget the three running sums (e.g. after an avoidance manoeuvre)."""
+        self.along.reset()
+        self.cross.reset()
+        self.heading.reset()
+
+    def errors(self, X_WR) -> PathErrors:
+        """:func:`path_errors` with this follower's look-ahead and monotone progress."""
+        err = path_errors(X_WR, self.path, self.config.lookahead, s_min=self.s_progress - 0.3)
+        self.s_progress = max(self.s_progress, err.s)
+        return err
+
+    def command(self, X_WR) -> tuple[tuple[float, float, float], PathErrors]:
+        """Velocity command in R for estimated pose ``X_WR`` (3,), and the errors used."""
+        err = self.errors(X_WR)
+        c = self.config
+        vx = self.along.step(err.along)
+        vy = self.cross.step(err.cross)
+        e_th = float(wrap_angle(err.heading + np.arctan(c.aim_gain * err.cross)))
+        wz = self.heading.step(e_th)
+        # Do not walk forward while facing far off the path direction (turn first).
+        vx *= max(0.0, float(np.cos(e_th)))
+        return (vx, vy, wz), err
