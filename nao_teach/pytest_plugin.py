@@ -1,14 +1,233 @@
-"""pytest plugin of nao_teach: the ``--impl`` option and the ``points`` marker (DESIGN.md §7).
+"""pytest plugin of nao_teach: ``--impl``, the ``points`` marker and graded results (DESIGN.md §7).
 
 Loaded for every run by ``addopts = -p nao_teach.pytest_plugin`` in pyproject.toml.
-The grading helpers (``nao_teach.grading``) build on the ``impl`` fixture defined here.
+
+What it adds
+------------
+* ``--impl`` (or ``$NAO_TEACH_IMPL``): which implementation the graded tests import —
+  ``solutions`` (default), ``exercises`` or a folder holding a student's ``exNN_*.py`` files.
+* the ``load_exercise`` fixture: ``load_exercise("ex01_motion")`` imports that implementation's
+  file *by path* (so any folder can be graded; nothing is put on ``sys.path``). A file that is
+  missing, does not compile, raises or calls ``sys.exit`` while importing gives every test of that
+  exercise a clear :class:`ImplLoadError` instead of a traceback from deep inside.
+* the ``points(n)`` marker: a graded test is worth ``n`` points; each graded test's report carries
+  a verdict ``(status, score, max, message)`` with status ``passed``, ``failed`` (wrong answer),
+  ``not_attempted`` (``NotImplementedError``: the stub is still there), ``error`` (an exception
+  from the student's code, with the line of the student's file) or ``timeout``.
+* ``--nao-teach-results FILE``: one JSON object per line — what was collected, which test
+  started, each verdict, and ``finished`` — written as the run goes, so that the grader
+  (:mod:`nao_teach.grading`) still knows what happened when a submission kills the process.
+* a one-line score at the end of a plain ``pytest`` run that ran graded tests.
 """
 
 from __future__ import annotations
 
+import hashlib
+import importlib.util
+import json
 import os
+import sys
+import traceback
+from dataclasses import dataclass
+from pathlib import Path
+from types import ModuleType
+from typing import Any
 
 import pytest
+
+__all__ = [
+    "ImplLoadError",
+    "Verdict",
+    "classify",
+    "exercise_of",
+    "load_impl_module",
+    "repo_root",
+    "resolve_impl",
+    "selected_impl",
+]
+
+TIMEOUT_PREFIX = "Timeout (>"  # pytest-timeout's failure message (signal method)
+_VERDICT_KEY = pytest.StashKey["Verdict"]()
+_RESULTS_KEY = pytest.StashKey["_ResultsWriter"]()
+_SCORES_KEY = pytest.StashKey[dict]()
+
+
+def repo_root() -> Path:
+    """The checkout holding ``nao_teach/`` (an editable install), ``solutions/`` and ``tests/``."""
+    return Path(__file__).resolve().parents[1]
+
+
+def selected_impl(config: pytest.Config) -> str:
+    """The implementation chosen by ``--impl``, else ``NAO_TEACH_IMPL``, else ``solutions``."""
+    return config.getoption("--impl") or os.environ.get("NAO_TEACH_IMPL") or "solutions"
+
+
+def resolve_impl(impl: str | os.PathLike[str]) -> Path:
+    """Folder of an implementation: ``solutions`` and ``exercises`` name the checkout's folders.
+
+    Anything else is a path to a folder of ``exNN_*.py`` files. Raises ``FileNotFoundError``
+    naming the path when it is not a folder.
+    """
+    s = os.fspath(impl)
+    if s in ("solutions", "exercises"):
+        path = repo_root() / s
+    else:
+        path = Path(s).expanduser()
+    path = path.resolve()
+    if not path.is_dir():
+        raise FileNotFoundError(
+            f"--impl {s!r}: {path} is not a folder (use 'solutions', 'exercises' or a folder "
+            "holding exNN_*.py files)"
+        )
+    return path
+
+
+class ImplLoadError(Exception):
+    """The implementation's exercise file is missing or could not be imported."""
+
+    def __init__(self, message: str, status: str = "error") -> None:
+        super().__init__(message)
+        self.status = status
+
+
+def _where(tb: Any, folder: Path) -> str:
+    """``"ex01_motion.py, line 42: <source>"`` for the deepest frame of ``tb`` inside ``folder``."""
+    best = ""
+    for fs in traceback.extract_tb(tb):
+        try:
+            inside = Path(fs.filename).resolve().is_relative_to(folder)
+        except (OSError, ValueError):
+            inside = False
+        if inside:
+            src = f": {fs.line.strip()}" if fs.line else ""
+            best = f"{Path(fs.filename).name}, line {fs.lineno}{src}"
+    return best
+
+
+def load_impl_module(folder: str | os.PathLike[str], name: str) -> ModuleType:
+    """Import ``folder/name.py`` by path, as a fresh module, and return it.
+
+    Parameters
+    ----------
+    folder : the implementation's folder (see :func:`resolve_impl`)
+    name : exercise module name, e.g. ``"ex01_motion"``
+
+    Raises
+    ------
+    ImplLoadError
+        The file is missing (status ``not_attempted``) or compiling/importing it failed, raised
+        or called ``sys.exit`` (status ``error``; the message names the line of the file).
+    """
+    folder = Path(folder).resolve()
+    path = folder / f"{name}.py"
+    if not path.is_file():
+        raise ImplLoadError(f"{name}.py not found in {folder}", status="not_attempted")
+    # A unique module name per file: two implementations in one process never collide.
+    tag = hashlib.sha1(str(path).encode()).hexdigest()[:10]
+    modname = f"_nao_teach_impl_{tag}_{name}"
+    spec = importlib.util.spec_from_file_location(modname, path)
+    if spec is None or spec.loader is None:
+        raise ImplLoadError(f"{path}: cannot be loaded as a Python module")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[modname] = mod  # dataclasses and pickling look modules up here
+    try:
+        spec.loader.exec_module(mod)
+    except SyntaxError as exc:
+        sys.modules.pop(modname, None)
+        raise ImplLoadError(
+            f"{path.name} does not compile: {exc.msg} (line {exc.lineno}: "
+            f"{(exc.text or '').strip()})"
+        ) from None
+    except SystemExit as exc:
+        sys.modules.pop(modname, None)
+        raise ImplLoadError(
+            f"{path.name} called sys.exit({exc.code!r}) while being imported; "
+            f"remove it ({_where(exc.__traceback__, folder)})"
+        ) from None
+    except KeyboardInterrupt:
+        raise
+    except BaseException as exc:  # a student's module can raise anything at import
+        sys.modules.pop(modname, None)
+        raise ImplLoadError(
+            f"importing {path.name} raised {type(exc).__name__}: {exc} "
+            f"({_where(exc.__traceback__, folder)})"
+        ) from None
+    return mod
+
+
+def exercise_of(item: pytest.Item) -> str:
+    """Exercise key of a graded test: ``tests/exercises/test_ex01_motion.py`` → ``ex01_motion``."""
+    stem = item.path.stem
+    return stem[5:] if stem.startswith("test_") else stem
+
+
+def points_of(item: pytest.Item) -> float | None:
+    """Points of a graded test (its ``points`` marker), None for an ungraded test."""
+    m = item.get_closest_marker("points")
+    if m is None:
+        return None
+    if not m.args or not isinstance(m.args[0], int | float) or m.args[0] < 0:
+        raise pytest.UsageError(f"{item.nodeid}: @pytest.mark.points needs a number >= 0")
+    return float(m.args[0])
+
+
+@dataclass
+class Verdict:
+    """The grade of one graded test."""
+
+    status: str  # passed | failed | not_attempted | error | timeout
+    score: float
+    max: float
+    message: str = ""
+
+
+def _chain(exc: BaseException | None):
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        seen.add(id(exc))
+        yield exc
+        exc = exc.__cause__ or exc.__context__
+
+
+def _first_lines(text: str, n: int = 3, width: int = 300) -> str:
+    lines = [ln for ln in text.strip().splitlines() if ln.strip()]
+    out = " | ".join(ln.strip() for ln in lines[:n])
+    return out if len(out) <= width else out[: width - 3] + "..."
+
+
+def classify(exc: BaseException, impl_dir: Path | None) -> tuple[str, str]:
+    """``(status, message)`` for an exception raised by a graded test (see module docstring)."""
+    for e in _chain(exc):
+        if isinstance(e, NotImplementedError):
+            return "not_attempted", _first_lines(f"not attempted yet: {e}", 1)
+        if isinstance(e, ImplLoadError):
+            return e.status, _first_lines(str(e), 2)
+    where = _where(exc.__traceback__, impl_dir) if impl_dir is not None else ""
+    at = f" (at {where})" if where else ""
+    text = str(exc)
+    if text.startswith(TIMEOUT_PREFIX):
+        return "timeout", f"timed out{at}: an endless loop, or far too slow"
+    if isinstance(exc, AssertionError):
+        # The tests' assert messages are written for students; drop pytest's rewritten expression.
+        msg = text.split("\nassert ")[0] if "\nassert " in text else text
+        return "failed", _first_lines(msg or "wrong result", 3) + at
+    if isinstance(exc, SystemExit):
+        return "error", f"your code called sys.exit({exc.code!r}){at}"
+    return "error", _first_lines(f"{type(exc).__name__}: {text}", 2) + at
+
+
+class _ResultsWriter:
+    """Appends one JSON object per line and flushes, so a killed run leaves what it did."""
+
+    def __init__(self, path: str) -> None:
+        self._fh = open(path, "a", encoding="utf-8")  # open for the whole session
+
+    def write(self, obj: dict) -> None:
+        self._fh.write(json.dumps(obj) + "\n")
+        self._fh.flush()
+
+    def close(self) -> None:
+        self._fh.close()
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
@@ -20,12 +239,163 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         help="implementation to grade: 'solutions', 'exercises' or a folder of exNN_*.py files "
         "(default: $NAO_TEACH_IMPL or 'solutions')",
     )
+    group.addoption(
+        "--nao-teach-results",
+        action="store",
+        default=None,
+        metavar="FILE",
+        help="append the graded tests' verdicts to FILE as JSON lines (used by nao-teach grade)",
+    )
 
 
 def pytest_configure(config: pytest.Config) -> None:
     config.addinivalue_line("markers", "points(n): points a graded test is worth")
+    config.stash[_SCORES_KEY] = {}
+    path = config.getoption("--nao-teach-results", None)
+    if path:
+        config.stash[_RESULTS_KEY] = _ResultsWriter(path)
 
 
-def selected_impl(config: pytest.Config) -> str:
-    """The implementation chosen by ``--impl``, else ``NAO_TEACH_IMPL``, else ``solutions``."""
-    return config.getoption("--impl") or os.environ.get("NAO_TEACH_IMPL") or "solutions"
+def pytest_unconfigure(config: pytest.Config) -> None:
+    w = config.stash.get(_RESULTS_KEY, None)
+    if w is not None:
+        w.close()
+
+
+def _impl_dir_or_none(config: pytest.Config) -> Path | None:
+    try:
+        return resolve_impl(selected_impl(config))
+    except FileNotFoundError:
+        return None
+
+
+@pytest.fixture(scope="session")
+def impl_dir(pytestconfig: pytest.Config) -> Path:
+    """Folder of the implementation under test (``--impl`` / ``$NAO_TEACH_IMPL``)."""
+    try:
+        return resolve_impl(selected_impl(pytestconfig))
+    except FileNotFoundError as exc:
+        raise ImplLoadError(str(exc)) from None
+
+
+@pytest.fixture(scope="session")
+def load_exercise(impl_dir: Path):
+    """``load_exercise("ex01_motion") -> module`` of the implementation under test (cached)."""
+    cache: dict[str, ModuleType | ImplLoadError] = {}
+
+    def load(name: str) -> ModuleType:
+        if name not in cache:
+            try:
+                cache[name] = load_impl_module(impl_dir, name)
+            except ImplLoadError as exc:
+                cache[name] = exc
+        got = cache[name]
+        if isinstance(got, ImplLoadError):
+            raise ImplLoadError(str(got), got.status)
+        return got
+
+    return load
+
+
+def pytest_collection_finish(session: pytest.Session) -> None:
+    w = session.config.stash.get(_RESULTS_KEY, None)
+    tests = []
+    for item in session.items:
+        pts = points_of(item)
+        if pts is None:
+            continue
+        tests.append(
+            {
+                "nodeid": item.nodeid,
+                "path": str(item.path),
+                "exercise": exercise_of(item),
+                "name": item.name,
+                "max": pts,
+            }
+        )
+    if w is not None:
+        impl = _impl_dir_or_none(session.config)
+        w.write({"type": "collected", "impl": str(impl) if impl else None, "tests": tests})
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_runtest_setup(item: pytest.Item) -> None:
+    if points_of(item) is None:
+        return
+    w = item.config.stash.get(_RESULTS_KEY, None)
+    if w is not None:
+        w.write({"type": "start", "nodeid": item.nodeid})
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo):
+    outcome = yield
+    report: pytest.TestReport = outcome.get_result()
+    pts = points_of(item)
+    if pts is None:
+        return
+    prev = item.stash.get(_VERDICT_KEY, None)
+    if report.skipped:
+        if prev is None:
+            item.stash[_VERDICT_KEY] = Verdict("skipped", 0.0, 0.0, "skipped")
+        return
+    if report.passed:
+        if prev is None and report.when == "call":
+            item.stash[_VERDICT_KEY] = Verdict("passed", pts, pts, "")
+        return
+    # A failure (in setup, call or teardown) decides the verdict; the first one wins.
+    if prev is not None and prev.status not in ("passed",):
+        return
+    exc = call.excinfo.value if call.excinfo is not None else None
+    if exc is None:
+        status, msg = "error", "failed"
+    else:
+        status, msg = classify(exc, _impl_dir_or_none(item.config))
+    item.stash[_VERDICT_KEY] = Verdict(status, 0.0, pts, msg)
+    if status == "not_attempted":
+        # A student running pytest on the stubs wants one line, not a traceback per test.
+        report.longrepr = msg
+
+
+@pytest.hookimpl(hookwrapper=True, trylast=True)
+def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None):
+    yield
+    pts = points_of(item)
+    if pts is None:
+        return
+    v = item.stash.get(_VERDICT_KEY, None) or Verdict("error", 0.0, pts, "no result recorded")
+    if v.status == "skipped":
+        return
+    scores = item.config.stash[_SCORES_KEY]
+    got, mx = scores.get(exercise_of(item), (0.0, 0.0))
+    scores[exercise_of(item)] = (got + v.score, mx + v.max)
+    w = item.config.stash.get(_RESULTS_KEY, None)
+    if w is not None:
+        w.write(
+            {
+                "type": "result",
+                "nodeid": item.nodeid,
+                "status": v.status,
+                "score": v.score,
+                "max": v.max,
+                "message": v.message,
+            }
+        )
+
+
+def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
+    w = session.config.stash.get(_RESULTS_KEY, None)
+    if w is not None:
+        w.write({"type": "finished", "exitstatus": int(exitstatus)})
+
+
+def pytest_terminal_summary(terminalreporter: Any, exitstatus: int, config: pytest.Config) -> None:
+    scores = config.stash.get(_SCORES_KEY, {})
+    if not scores:
+        return
+    got = sum(s for s, _ in scores.values())
+    mx = sum(m for _, m in scores.values())
+    per = ", ".join(f"{k} {s:g}/{m:g}" for k, (s, m) in sorted(scores.items()))
+    terminalreporter.write_line(
+        f"nao_teach score ({selected_impl(config)}): {got:g}/{mx:g} points — {per}"
+    )

@@ -1,0 +1,196 @@
+#!/usr/bin/env python3
+"""Write the student stubs ``exercises/exNN_topic.py`` from ``solutions/exNN_topic.py`` (DESIGN §7).
+
+Each block of a solution file::
+
+        ### BEGIN SOLUTION compose the pose with the increment (rotate it into W first)
+        ...the answer...
+        ### END SOLUTION
+
+becomes, at the same indentation::
+
+        raise NotImplementedError("Exercise 01.1: compose the pose with the increment ...")
+
+The text after ``BEGIN SOLUTION`` says what to do; when it is empty, the first sentence of the
+enclosing function's docstring is used. ``NN`` comes from the file name, ``k`` counts the blocks
+of the file from 1. Everything outside the blocks (imports, signatures, docstrings) is kept.
+
+Usage::
+
+    python tools/make_exercises.py            # (re)write exercises/ from solutions/
+    python tools/make_exercises.py --check    # exit 1 when exercises/ is out of sync
+
+A stub carries a hash of its generated text; a file a student has edited is not overwritten
+(the tool says so and exits 1) unless ``--force`` is given.
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import hashlib
+import re
+import sys
+import textwrap
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+BEGIN = re.compile(r"^(?P<indent>[ \t]*)### BEGIN SOLUTION\b[ \t]*[:\-—]?[ \t]*(?P<what>.*?)\s*$")
+END = re.compile(r"^[ \t]*### END SOLUTION\s*$")
+NAME = re.compile(r"^ex(?P<nn>\d\d)_\w+\.py$")
+HASH_LINE = "# stub-sha256: "
+LINE_LENGTH = 100
+
+
+class StubError(ValueError):
+    """A solution file whose blocks are malformed; the message names the file and line."""
+
+
+def _what_from_docstring(tree: ast.Module | None, lineno: int) -> str:
+    """First sentence of the docstring of the innermost function around ``lineno`` (1-based)."""
+    if tree is None:
+        return ""
+    best: ast.AST | None = None
+    for node in ast.walk(tree):
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+            end = getattr(node, "end_lineno", node.lineno)
+            if node.lineno <= lineno <= end and (best is None or node.lineno > best.lineno):
+                best = node
+    if best is None:
+        return ""
+    doc = ast.get_docstring(best) or ""
+    para = " ".join(doc.strip().split("\n\n")[0].split())
+    sentence = re.split(r"(?<=\.)\s", para)[0] if para else ""
+    return sentence.rstrip(".") or f"write the body of {best.name}()"
+
+
+def _raise_lines(indent: str, message: str) -> list[str]:
+    """``raise NotImplementedError("...")`` laid out as ``ruff format`` keeps it (≤ 100 chars)."""
+    message = message.replace("\\", "\\\\").replace('"', "'")
+    one = f'{indent}raise NotImplementedError("{message}")'
+    if len(one) <= LINE_LENGTH:
+        return [one]
+    inner = indent + "    "
+    width = LINE_LENGTH - len(inner) - 2
+    chunks = textwrap.wrap(message, width=width - 1, break_long_words=True, drop_whitespace=False)
+    # Keep the words' spaces at the end of each chunk so that the pieces concatenate exactly.
+    chunks = [c for c in chunks if c]
+    if len(chunks) == 1:
+        body = [f'{inner}"{chunks[0]}"']
+    else:
+        body = [f'{inner}"{c}"' for c in chunks]
+    return [f"{indent}raise NotImplementedError(", *body, f"{indent})"]
+
+
+def make_stub(source: str, filename: str) -> str:
+    """The exercise text for the solution ``source`` of file ``filename`` (``exNN_topic.py``).
+
+    Raises
+    ------
+    StubError
+        The name is not ``exNN_*.py``, a block is not closed, nested, or an END has no BEGIN.
+    """
+    m = NAME.match(Path(filename).name)
+    if m is None:
+        raise StubError(f"{filename}: exercise files are named exNN_topic.py")
+    nn = m["nn"]
+    try:
+        tree: ast.Module | None = ast.parse(source)
+    except SyntaxError as exc:
+        msg = f"{filename}:{exc.lineno}: the solution does not compile: {exc.msg}"
+        raise StubError(msg) from None
+    out: list[str] = []
+    k = 0
+    open_at: int | None = None
+    for i, line in enumerate(source.splitlines(), start=1):
+        b = BEGIN.match(line)
+        if b:
+            if open_at is not None:
+                raise StubError(
+                    f"{filename}:{i}: BEGIN SOLUTION inside the block opened at line {open_at}"
+                )
+            open_at = i
+            k += 1
+            what = b["what"] or _what_from_docstring(tree, i)
+            out += _raise_lines(b["indent"], f"Exercise {nn}.{k}: {what}")
+            continue
+        if END.match(line):
+            if open_at is None:
+                raise StubError(f"{filename}:{i}: END SOLUTION without a BEGIN SOLUTION")
+            open_at = None
+            continue
+        if open_at is None:
+            out.append(line)
+    if open_at is not None:
+        raise StubError(f"{filename}:{open_at}: BEGIN SOLUTION is never closed by END SOLUTION")
+    if k == 0:
+        raise StubError(f"{filename}: no ### BEGIN SOLUTION block")
+    body = "\n".join(out) + "\n"
+    header = (
+        "# Exercise file generated by tools/make_exercises.py from "
+        f"solutions/{Path(filename).name}.\n"
+        "# Write your answers here, in place of each `raise NotImplementedError(...)`.\n"
+        "# ruff: noqa: F401, F841\n"
+    )
+    digest = hashlib.sha256((header + body).encode()).hexdigest()
+    return header + f"{HASH_LINE}{digest}\n" + body
+
+
+def _untouched(text: str) -> bool:
+    """True when ``text`` is a stub exactly as generated (its recorded hash matches)."""
+    lines = text.splitlines(keepends=True)
+    for idx, ln in enumerate(lines[:6]):
+        if ln.startswith(HASH_LINE):
+            rest = "".join(lines[:idx] + lines[idx + 1 :])
+            return hashlib.sha256(rest.encode()).hexdigest() == ln[len(HASH_LINE) :].strip()
+    return False
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--check", action="store_true", help="only check; exit 1 when out of sync")
+    ap.add_argument("--force", action="store_true", help="overwrite stubs that have been edited")
+    ap.add_argument("--solutions", type=Path, default=ROOT / "solutions")
+    ap.add_argument("--exercises", type=Path, default=ROOT / "exercises")
+    args = ap.parse_args(argv)
+    sols = sorted(p for p in args.solutions.glob("ex*.py") if NAME.match(p.name))
+    if not sols:
+        print(f"make_exercises: no exNN_*.py in {args.solutions}", file=sys.stderr)
+        return 1
+    problems: list[str] = []
+    wrote: list[str] = []
+    for sol in sols:
+        try:
+            stub = make_stub(sol.read_text(encoding="utf-8"), sol.name)
+        except StubError as exc:
+            problems.append(str(exc))
+            continue
+        target = args.exercises / sol.name
+        old = target.read_text(encoding="utf-8") if target.exists() else None
+        if old == stub:
+            continue
+        if args.check:
+            problems.append(
+                f"{target}: {'missing' if old is None else 'out of sync with ' + str(sol)}"
+                " (run `make exercises`)"
+            )
+            continue
+        if old is not None and not _untouched(old) and not args.force:
+            problems.append(f"{target}: has edits of its own; not overwritten (use --force)")
+            continue
+        args.exercises.mkdir(parents=True, exist_ok=True)
+        target.write_text(stub, encoding="utf-8")
+        wrote.append(str(target))
+    names = {p.name for p in sols}
+    for extra in sorted(args.exercises.glob("ex*.py")):
+        if NAME.match(extra.name) and extra.name not in names:
+            problems.append(f"{extra}: no solutions/{extra.name} to generate it from")
+    for w in wrote:
+        print(f"wrote {w}")
+    for p in problems:
+        print(f"make_exercises: {p}", file=sys.stderr)
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
