@@ -1,1 +1,9 @@
-"""estimation layer (see DESIGN.md §2)."""
+"""estimation layer (DESIGN.md §2): EKF (paper eqs. 1–6), EKF-SLAM, association, metrics.
+
+numpy (and scipy's χ² quantiles) only: no matplotlib, pymunk, qi, files or sockets.
+"""
+
+from nao_teach.estimation.ekf import EKF, predict, update
+from nao_teach.estimation.ekf_slam import EKFSLAM, SLAMSettings
+
+__all__ = ["EKF", "predict", "update", "EKFSLAM", "SLAMSettings"]

@@ -1,0 +1,870 @@
+"""EKF-SLAM with range-bearing landmarks (paper §2.2, eqs. 1–6), numpy only.
+
+State ``x = [x, y, θ, m1x, m1y, m2x, m2y, ...]`` in the world frame W (m, m, rad, m, ...):
+the robot pose ``X_WR`` then the landmark positions ``p_W``; landmark ``j`` (0-based) sits at
+``x[3 + 2j : 5 + 2j]``. A measurement is ``z = [r, φ]``: range (m) and bearing (rad, in R,
+counter-clockwise), eq. 1 ``z = h(x) + v``, ``v ~ N(0, R)``.
+
+Two motion models:
+
+* odometry increment ``delta_R = [dx, dy, dθ]`` in the robot frame at the start of the step —
+  what NAO's ``getRobotPosition`` deltas give (``geometry.between(odo_prev, odo_now)``);
+  ``Q`` (3, 3) is its covariance, propagated through ``F_u = ∂f/∂delta_R``;
+* velocity ``(v, w)`` held for ``dt`` (arc model, Probabilistic Robotics §5.3) — what MRCLAM
+  gives; ``M`` (2, 2) is the covariance of (v, w).
+
+Why the updates are fast: the prediction changes only the robot rows/columns of P (the map
+does not move), and H of one range-bearing measurement has non-zeros only in the robot's three
+columns and the landmark's two, so ``P Hᵀ`` needs 5 columns of P, not the full product. The
+correction ``P − K Z Kᵀ`` (eq. 6) is a rank-2 update, the one O(n²) step.
+
+Functions are pure (they return new arrays); :class:`EKFSLAM` is the thin stateful layer with
+gating, outlier counting and a landmark initialisation that one outlier cannot poison.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from nao_teach.estimation.association import gate_threshold, nearest_neighbour
+
+__all__ = [
+    "n_landmarks",
+    "landmark_slice",
+    "motion_odometry",
+    "jacobians_odometry",
+    "predict_odometry",
+    "arc_increment",
+    "motion_velocity",
+    "jacobians_velocity",
+    "predict_velocity",
+    "preintegrate_velocity",
+    "ArcPreintegrator",
+    "observe_point",
+    "observe",
+    "innovation",
+    "add_landmark",
+    "update",
+    "update_batch",
+    "update_known",
+    "SLAMSettings",
+    "EKFSLAM",
+]
+
+Array = NDArray[np.float64]
+_TWO_PI = 2.0 * math.pi
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % _TWO_PI - math.pi
+
+
+def n_landmarks(x: ArrayLike) -> int:
+    """Number of landmarks in a SLAM state of length ``3 + 2L``."""
+    n = np.asarray(x).shape[0]
+    if n < 3 or (n - 3) % 2:
+        raise ValueError(f"x: a SLAM state has length 3 + 2L, got {n}")
+    return (n - 3) // 2
+
+
+def landmark_slice(j: int) -> slice:
+    """Slice of landmark ``j`` (0-based) in the state: ``3 + 2j : 5 + 2j``."""
+    return slice(3 + 2 * j, 5 + 2 * j)
+
+
+def _vec(a: ArrayLike, name: str, n: int) -> Array:
+    a = np.asarray(a, dtype=float)
+    if a.shape != (n,):
+        raise ValueError(f"{name}: expected shape ({n},), got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name}: contains NaN or inf: {a!r}")
+    return a
+
+
+def _cov(a: ArrayLike, name: str, n: int, *, semi: bool = True) -> Array:
+    a = np.asarray(a, dtype=float)
+    if a.shape != (n, n):
+        raise ValueError(f"{name}: expected shape ({n}, {n}), got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name}: contains NaN or inf")
+    scale = max(float(np.max(np.abs(a))), 1e-300)
+    if np.max(np.abs(a - a.T)) > 1e-9 * scale:
+        raise ValueError(f"{name}: not symmetric")
+    ev = np.linalg.eigvalsh(a)
+    if (ev[0] < -1e-12 * scale) if semi else (ev[0] <= 0.0):
+        raise ValueError(f"{name}: not positive {'semi-' if semi else ''}definite")
+    return a
+
+
+def _state(x: ArrayLike, P: ArrayLike) -> tuple[Array, Array]:
+    x = np.asarray(x, dtype=float)
+    P = np.asarray(P, dtype=float)
+    n_landmarks(x)
+    if P.shape != (x.size, x.size):
+        raise ValueError(f"P: expected shape ({x.size}, {x.size}), got {P.shape}")
+    return x, P
+
+
+# ------------------------------------------------------------------------------------- motion
+def motion_odometry(pose: ArrayLike, delta_R: ArrayLike) -> Array:
+    """Odometry motion model ``X_WR' = X_WR ⊕ delta_R`` (3,), angle wrapped."""
+    p = np.asarray(pose, dtype=float)
+    d = np.asarray(delta_R, dtype=float)
+    c, s = math.cos(p[2]), math.sin(p[2])
+    return np.array([p[0] + c * d[0] - s * d[1], p[1] + s * d[0] + c * d[1], _wrap(p[2] + d[2])])
+
+
+def jacobians_odometry(pose: ArrayLike, delta_R: ArrayLike) -> tuple[Array, Array]:
+    """Jacobians of :func:`motion_odometry`.
+
+    Returns
+    -------
+    F_x : (3, 3) ∂X_WR'/∂X_WR
+    F_u : (3, 3) ∂X_WR'/∂delta_R (the rotation of the increment into W)
+    """
+    p = np.asarray(pose, dtype=float)
+    d = np.asarray(delta_R, dtype=float)
+    c, s = math.cos(p[2]), math.sin(p[2])
+    F_x = np.array([[1.0, 0.0, -s * d[0] - c * d[1]], [0.0, 1.0, c * d[0] - s * d[1]], [0, 0, 1.0]])
+    F_u = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    return F_x, F_u
+
+
+def _predict_robot_block(x: Array, P: Array, pose_new: Array, F_x: Array, Q_W: Array):
+    """P ← F P Fᵀ + Q with F = blockdiag(F_x, I): only the robot rows/columns change (eq. 2)."""
+    x_new = x.copy()
+    x_new[:3] = pose_new
+    P_new = P.copy()
+    P_rm = F_x @ P[:3, 3:]
+    Prr = F_x @ P[:3, :3] @ F_x.T + Q_W
+    P_new[:3, :3] = 0.5 * (Prr + Prr.T)
+    P_new[:3, 3:] = P_rm
+    P_new[3:, :3] = P_rm.T
+    return x_new, P_new
+
+
+def predict_odometry(
+    x: ArrayLike, P: ArrayLike, delta_R: ArrayLike, Q: ArrayLike
+) -> tuple[Array, Array]:
+    """EKF-SLAM prediction with a robot-frame odometry increment (paper eq. 2).
+
+    Parameters
+    ----------
+    x : (3 + 2L,) state; P : (3 + 2L, 3 + 2L) covariance
+    delta_R : (3,) increment ``[dx, dy, dθ]`` (m, m, rad) in the robot frame at the start
+    Q : (3, 3) covariance of the increment (in that robot frame)
+
+    Returns
+    -------
+    x, P : predicted; ``P_rr = F_x P_rr F_xᵀ + F_u Q F_uᵀ``, ``P_rm = F_x P_rm``.
+    """
+    x, P = _state(x, P)
+    d = _vec(delta_R, "delta_R", 3)
+    Q = _cov(Q, "Q", 3)
+    F_x, F_u = jacobians_odometry(x[:3], d)
+    return _predict_robot_block(x, P, motion_odometry(x[:3], d), F_x, F_u @ Q @ F_u.T)
+
+
+def _sinc_cosc(a: float) -> tuple[float, float, float, float]:
+    """sin(a)/a, (1−cos a)/a and their derivatives, with series near 0 (no 0/0)."""
+    if abs(a) < 1e-4:
+        a2 = a * a
+        return 1.0 - a2 / 6.0, a / 2.0 - a * a2 / 24.0, -a / 3.0 + a * a2 / 30.0, 0.5 - a2 / 8.0
+    s, c = math.sin(a), math.cos(a)
+    return s / a, (1.0 - c) / a, (a * c - s) / (a * a), (a * s - (1.0 - c)) / (a * a)
+
+
+def arc_increment(v: float, w: float, dt: float) -> tuple[Array, Array]:
+    """Robot-frame increment of the arc model and its Jacobian in (v, w).
+
+    Driving at ``v`` (m/s) and ``w`` (rad/s) for ``dt`` (s) moves the robot by
+    ``delta_R = [v dt sinc(w dt), v dt cosc(w dt), w dt]`` in its start frame
+    (``sinc a = sin a / a``, ``cosc a = (1 − cos a)/a``): the textbook arc written so that
+    ``w → 0`` (a straight line) needs no special case.
+
+    Returns
+    -------
+    delta_R : (3,); V_R : (3, 2) ∂delta_R/∂(v, w)
+    """
+    a = w * dt
+    sc, cc, dsc, dcc = _sinc_cosc(a)
+    vdt = v * dt
+    delta = np.array([vdt * sc, vdt * cc, a])
+    V_R = np.array([[dt * sc, vdt * dt * dsc], [dt * cc, vdt * dt * dcc], [0.0, dt]])
+    return delta, V_R
+
+
+def motion_velocity(pose: ArrayLike, v: float, w: float, dt: float) -> Array:
+    """Arc motion model (velocity motion model of Probabilistic Robotics §5.3), (3,)."""
+    return motion_odometry(pose, arc_increment(v, w, dt)[0])
+
+
+def jacobians_velocity(pose: ArrayLike, v: float, w: float, dt: float) -> tuple[Array, Array]:
+    """Jacobians of :func:`motion_velocity`: ``G`` (3, 3) in the pose, ``V`` (3, 2) in (v, w)."""
+    delta, V_R = arc_increment(v, w, dt)
+    F_x, F_u = jacobians_odometry(pose, delta)
+    return F_x, F_u @ V_R
+
+
+def predict_velocity(
+    x: ArrayLike, P: ArrayLike, v: float, w: float, dt: float, M: ArrayLike
+) -> tuple[Array, Array]:
+    """EKF-SLAM prediction with the arc model (paper eq. 2): ``P_rr = G P_rr Gᵀ + V M Vᵀ``.
+
+    Parameters
+    ----------
+    x, P : state (3 + 2L,) and covariance
+    v : forward speed (m/s); w : turn rate (rad/s); dt : duration (s, ≥ 0)
+    M : (2, 2) covariance of (v, w) ((m/s)², (rad/s)²)
+    """
+    x, P = _state(x, P)
+    v, w, dt = _vec([v, w, dt], "(v, w, dt)", 3)
+    if dt < 0:
+        raise ValueError(f"dt: must be >= 0, got {dt}")
+    M = _cov(M, "M", 2)
+    delta, V_R = arc_increment(v, w, dt)
+    F_x, F_u = jacobians_odometry(x[:3], delta)
+    V = F_u @ V_R
+    return _predict_robot_block(x, P, motion_odometry(x[:3], delta), F_x, V @ M @ V.T)
+
+
+class ArcPreintegrator:
+    """Fold runs of arc steps into one robot-frame increment each (vectorised over a whole log).
+
+    Built once for a log of N piecewise-constant commands ``(v_k, w_k)`` held for ``dt_k``;
+    :meth:`segments` then gives, for consecutive runs ``[b_i, b_{i+1})`` of steps, the
+    increments and covariances such that ``predict_odometry(x, P, delta_R, Q_R)`` equals the
+    successive :func:`predict_velocity` calls of that run (same linearisation points, exact to
+    rounding). Why it works: the arc model is rotation-equivariant, so all steps can be
+    integrated once in a common "log" frame; the Jacobian of the composed motion is
+    ``∏ G_k``, through which step k's noise reaches the end of its run via the lever arm
+    ``p_end − p_{k+1}``; the per-step terms are then summed per run (``np.add.reduceat``).
+
+    Parameters
+    ----------
+    v, w, dt : (N,) speeds (m/s), turn rates (rad/s), durations (s, ≥ 0)
+    M : (2, 2) covariance of (v, w) for every step, or (N, 2, 2) one per step
+    """
+
+    def __init__(self, v: ArrayLike, w: ArrayLike, dt: ArrayLike, M: ArrayLike) -> None:
+        v = np.atleast_1d(np.asarray(v, dtype=float))
+        w = np.atleast_1d(np.asarray(w, dtype=float))
+        dt = np.atleast_1d(np.asarray(dt, dtype=float))
+        N = v.size
+        if v.ndim != 1 or w.shape != (N,) or dt.shape != (N,):
+            raise ValueError(
+                f"v, w, dt: need equal shapes (N,), got {v.shape}, {w.shape}, {dt.shape}"
+            )
+        if not (np.all(np.isfinite(v)) and np.all(np.isfinite(w)) and np.all(np.isfinite(dt))):
+            raise ValueError("v, w, dt: contain NaN or inf")
+        if np.any(dt < 0):
+            raise ValueError("dt: must be >= 0")
+        M = np.asarray(M, dtype=float)
+        if M.shape not in ((2, 2), (N, 2, 2)) or not np.all(np.isfinite(M)):
+            raise ValueError(f"M: expected a finite (2, 2) or ({N}, 2, 2) array, got {M.shape}")
+        self.n = N
+        a = w * dt
+        small = np.abs(a) < 1e-4
+        a_safe = np.where(small, 1.0, a)
+        s, c = np.sin(a_safe), np.cos(a_safe)
+        a2 = a * a
+        sc = np.where(small, 1.0 - a2 / 6.0, s / a_safe)
+        cc = np.where(small, a / 2.0 - a * a2 / 24.0, (1.0 - c) / a_safe)
+        dsc = np.where(small, -a / 3.0 + a * a2 / 30.0, (a_safe * c - s) / (a_safe * a_safe))
+        dcc = np.where(small, 0.5 - a2 / 8.0, (a_safe * s - (1.0 - c)) / (a_safe * a_safe))
+        vdt = v * dt
+        # heading before each step in the log frame, and the steps rotated into it
+        phi = np.concatenate(([0.0], np.cumsum(a)))
+        cp, sp = np.cos(phi[:-1]), np.sin(phi[:-1])
+        dxl, dyl = vdt * sc, vdt * cc
+        step = np.stack([cp * dxl - sp * dyl, sp * dxl + cp * dyl], axis=1)
+        self._phi = phi
+        self._pos = np.concatenate((np.zeros((1, 2)), np.cumsum(step, axis=0)))  # (N+1, 2)
+        # ∂(step k)/∂(v_k, w_k) in the log frame: rows x, y (rotated), and θ
+        VR0 = np.stack([dt * sc, vdt * dt * dsc], axis=1)  # (N, 2)
+        VR1 = np.stack([dt * cc, vdt * dt * dcc], axis=1)
+        self._u0 = cp[:, None] * VR0 - sp[:, None] * VR1
+        self._u1 = sp[:, None] * VR0 + cp[:, None] * VR1
+        self._dt = dt
+        self._M = M
+
+    def segments(self, bounds: ArrayLike) -> tuple[Array, Array]:
+        """Increments of the runs between consecutive ``bounds``.
+
+        Parameters
+        ----------
+        bounds : (S + 1,) increasing step indices in ``0..N``
+
+        Returns
+        -------
+        delta_R : (S, 3) increment of steps ``bounds[i]..bounds[i+1]-1``, in the robot frame
+            at the start of the run (θ wrapped)
+        Q_R : (S, 3, 3) its covariance
+        """
+        b = np.asarray(bounds, dtype=np.int64)
+        if b.ndim != 1 or b.size < 2 or np.any(np.diff(b) < 0) or b[0] < 0 or b[-1] > self.n:
+            raise ValueError(f"bounds: need increasing indices in 0..{self.n}")
+        start, end = b[:-1], b[1:]
+        S = start.size
+        pos, phi = self._pos, self._phi
+        ca, sa = np.cos(phi[start]), np.sin(phi[start])
+        d = pos[end] - pos[start]
+        delta = np.stack(
+            [ca * d[:, 0] + sa * d[:, 1], -sa * d[:, 0] + ca * d[:, 1], phi[end] - phi[start]], 1
+        )
+        delta[:, 2] = (delta[:, 2] + math.pi) % _TWO_PI - math.pi
+        Q = np.zeros((S, 3, 3))
+        k0, k1 = int(start[0]), int(end[-1])
+        if k1 > k0:
+            ks = np.arange(k0, k1)
+            run = np.searchsorted(end, ks, side="right")  # the run each step belongs to
+            lever = pos[end[run]] - pos[ks + 1]  # (K, 2), local: no large numbers cancel
+            dt = self._dt[ks]
+            W = np.zeros((ks.size, 3, 2))
+            W[:, 0, :] = self._u0[ks]
+            W[:, 1, :] = self._u1[ks]
+            W[:, 0, 1] -= lever[:, 1] * dt  # heading noise swings the rest of the run
+            W[:, 1, 1] += lever[:, 0] * dt
+            W[:, 2, 1] = dt
+            M = self._M
+            WM = W @ M if M.ndim == 2 else np.einsum("kia,kab->kib", W, M[ks])
+            C = np.einsum("kia,kja->kij", WM, W)
+            nonempty = end > start
+            Qg = np.add.reduceat(C, start[nonempty] - k0, axis=0)
+            # rotate from the log frame into the frame at the start of each run
+            Rt = np.zeros((S, 3, 3))
+            Rt[:, 0, 0], Rt[:, 0, 1], Rt[:, 1, 0], Rt[:, 1, 1] = ca, sa, -sa, ca
+            Rt[:, 2, 2] = 1.0
+            Rn = Rt[nonempty]
+            Qr = Rn @ Qg @ np.transpose(Rn, (0, 2, 1))
+            Q[nonempty] = 0.5 * (Qr + np.transpose(Qr, (0, 2, 1)))
+        return delta, Q
+
+    def segment(self, a: int, b: int) -> tuple[Array, Array]:
+        """Increment ``delta_R`` (3,) and ``Q_R`` (3, 3) of steps ``a..b-1`` (:meth:`segments`)."""
+        d, Q = self.segments([a, b])
+        return d[0], Q[0]
+
+    def delta_many(self, a: int, bs: ArrayLike) -> Array:
+        """Mean increments (K, 3) from step a to each of the ends ``bs`` (K,), vectorised."""
+        bs = np.asarray(bs, dtype=int)
+        c_, s_ = math.cos(self._phi[a]), math.sin(self._phi[a])
+        d = self._pos[bs] - self._pos[a]
+        th = (self._phi[bs] - self._phi[a] + np.pi) % _TWO_PI - np.pi
+        return np.stack([c_ * d[:, 0] + s_ * d[:, 1], -s_ * d[:, 0] + c_ * d[:, 1], th], axis=1)
+
+
+def preintegrate_velocity(
+    v: ArrayLike, w: ArrayLike, dt: ArrayLike, M: ArrayLike
+) -> tuple[Array, Array]:
+    """Fold N arc steps into one robot-frame increment and its covariance.
+
+    ``predict_odometry(x, P, delta_R, Q_R)`` with the result equals N successive
+    :func:`predict_velocity` calls, exactly to rounding (see :class:`ArcPreintegrator`).
+
+    Parameters
+    ----------
+    v, w, dt : (N,) speeds (m/s), turn rates (rad/s), durations (s)
+    M : (2, 2) covariance of (v, w) for every step, or (N, 2, 2) one per step
+
+    Returns
+    -------
+    delta_R : (3,) increment in the robot frame at the start (θ part wrapped)
+    Q_R : (3, 3) its covariance
+    """
+    pre = ArcPreintegrator(v, w, dt, M)
+    return pre.segment(0, pre.n)
+
+
+# -------------------------------------------------------------------------------- observation
+def observe_point(pose: ArrayLike, m: ArrayLike) -> tuple[Array, Array, Array]:
+    """Range-bearing model ``h`` of one landmark (paper eq. 1) and its Jacobians.
+
+    Parameters
+    ----------
+    pose : (3,) X_WR; m : (2,) landmark in W
+
+    Returns
+    -------
+    z_hat : (2,) ``[r, φ]``, φ wrapped; H_r : (2, 3) ∂h/∂pose; H_m : (2, 2) ∂h/∂m
+    """
+    p = np.asarray(pose, dtype=float)
+    m = np.asarray(m, dtype=float)
+    dx, dy = m[0] - p[0], m[1] - p[1]
+    q = dx * dx + dy * dy
+    if q < 1e-18:
+        raise ValueError("landmark coincides with the robot position: bearing undefined")
+    r = math.sqrt(q)
+    z_hat = np.array([r, _wrap(math.atan2(dy, dx) - p[2])])
+    H_m = np.array([[dx / r, dy / r], [-dy / q, dx / q]])
+    H_r = np.array([[-dx / r, -dy / r, 0.0], [dy / q, -dx / q, -1.0]])
+    return z_hat, H_r, H_m
+
+
+def observe(x: ArrayLike, j: int) -> tuple[Array, Array]:
+    """Predicted measurement of landmark ``j`` and the full Jacobian.
+
+    Returns
+    -------
+    z_hat : (2,) ``[r, φ]``; H : (2, len(x)), non-zero only in columns 0–2 and ``3+2j, 4+2j``
+    """
+    x = np.asarray(x, dtype=float)
+    L = n_landmarks(x)
+    if not 0 <= j < L:
+        raise ValueError(f"j: landmark index {j} out of range (state has {L})")
+    sl = landmark_slice(j)
+    z_hat, H_r, H_m = observe_point(x[:3], x[sl])
+    H = np.zeros((2, x.size))
+    H[:, :3] = H_r
+    H[:, sl] = H_m
+    return z_hat, H
+
+
+def _check_z_R(z: ArrayLike, R: ArrayLike) -> tuple[Array, Array]:
+    z = _vec(z, "z", 2)
+    if z[0] <= 0.0:
+        raise ValueError(f"z: range must be > 0, got {z[0]}")
+    R = np.asarray(R, dtype=float)
+    if R.shape != (2, 2) or not np.all(np.isfinite(R)):
+        raise ValueError(f"R: expected a finite (2, 2) matrix, got {R!r}")
+    if abs(R[0, 1] - R[1, 0]) > 1e-12 * max(abs(R[0, 0]), abs(R[1, 1]), 1e-300):
+        raise ValueError("R: not symmetric")
+    if R[0, 0] <= 0.0 or R[0, 0] * R[1, 1] - R[0, 1] * R[1, 0] <= 0.0:
+        raise ValueError(f"R: not positive definite: {R.tolist()}")
+    return z, R
+
+
+def _sparse_innovation(x, P, z, j, R):
+    """ν, S, P Hᵀ for landmark j using the 5 non-zero columns of H."""
+    sl = landmark_slice(j)
+    z_hat, H_r, H_m = observe_point(x[:3], x[sl])
+    PHt = P[:, :3] @ H_r.T + P[:, sl] @ H_m.T  # (n, 2)
+    S = H_r @ PHt[:3] + H_m @ PHt[sl] + R
+    S = 0.5 * (S + S.T)
+    nu = z - z_hat
+    nu[1] = _wrap(nu[1])
+    return nu, S, PHt
+
+
+def innovation(
+    x: ArrayLike, P: ArrayLike, z: ArrayLike, j: int, R: ArrayLike
+) -> tuple[Array, Array]:
+    """Innovation ``ν = z − h(x)`` (bearing wrapped) and ``S = H P Hᵀ + R`` (paper eq. 3)."""
+    x, P = _state(x, P)
+    z, R = _check_z_R(z, R)
+    if not 0 <= j < n_landmarks(x):
+        raise ValueError(f"j: landmark index {j} out of range (state has {n_landmarks(x)})")
+    nu, S, _ = _sparse_innovation(x, P, z, j, R)
+    return nu, S
+
+
+def _correct(x, P, nu, S, PHt, joseph=False, H=None, R=None):
+    """Eqs. 4–6 given ν, S and P Hᵀ. Returns (x, P, nis)."""
+    try:
+        L = np.linalg.cholesky(S)
+    except np.linalg.LinAlgError:
+        raise ValueError("S = H P Hᵀ + R: not positive definite") from None
+    # K = P Hᵀ S⁻¹ (eq. 4) by triangular solves; U = P Hᵀ L⁻ᵀ so that K S Kᵀ = U Uᵀ
+    U = np.linalg.solve(L, PHt.T).T  # (n, m)
+    w_ = np.linalg.solve(L, nu)
+    nis = float(w_ @ w_)
+    K = np.linalg.solve(L.T, U.T).T
+    x_new = x + K @ nu  # eq. 5
+    x_new[2] = _wrap(x_new[2])
+    if joseph:
+        n = x.size
+        IKH = np.eye(n) - K @ H
+        P_new = IKH @ P @ IKH.T + K @ R @ K.T
+    else:
+        P_new = P - U @ U.T  # eq. 6: P − K S Kᵀ, rank-m and symmetric by construction
+    return x_new, 0.5 * (P_new + P_new.T), nis
+
+
+def update(
+    x: ArrayLike, P: ArrayLike, z: ArrayLike, j: int, R: ArrayLike, *, joseph: bool = False
+) -> tuple[Array, Array, float]:
+    """EKF-SLAM correction with one range-bearing measurement of landmark ``j`` (eqs. 3–6).
+
+    Parameters
+    ----------
+    x, P : state (3 + 2L,) and covariance
+    z : (2,) ``[r, φ]`` (m > 0, rad); j : landmark index (0-based); R : (2, 2) noise
+    joseph : Joseph-form covariance update (full matrix products; slower)
+
+    Returns
+    -------
+    x, P, nis : posterior state, covariance and ``νᵀ S⁻¹ ν``.
+    """
+    x, P = _state(x, P)
+    z, R = _check_z_R(z, R)
+    if not 0 <= j < n_landmarks(x):
+        raise ValueError(f"j: landmark index {j} out of range (state has {n_landmarks(x)})")
+    nu, S, PHt = _sparse_innovation(x, P, z, j, R)
+    H = observe(x, j)[1] if joseph else None
+    return _correct(x, P, nu, S, PHt, joseph, H, R)
+
+
+def update_batch(
+    x: ArrayLike, P: ArrayLike, Z: ArrayLike, js: ArrayLike, R: ArrayLike
+) -> tuple[Array, Array, float]:
+    """One stacked correction with k measurements of distinct landmarks (eqs. 3–6).
+
+    Parameters
+    ----------
+    Z : (k, 2) measurements ``[r, φ]``; js : (k,) landmark indices; R : (2, 2) noise of each
+
+    Returns
+    -------
+    x, P, nis : posterior, and the NIS of the stacked innovation (χ² with 2k dof).
+    """
+    x, P = _state(x, P)
+    Z = np.asarray(Z, dtype=float).reshape(-1, 2)
+    js = [int(j) for j in np.atleast_1d(js)]
+    if len(js) != Z.shape[0]:
+        raise ValueError(f"js: {len(js)} indices for {Z.shape[0]} measurements")
+    if len(set(js)) != len(js):
+        raise ValueError("js: a landmark appears twice in one batch")
+    k = len(js)
+    if k == 0:
+        return x.copy(), P.copy(), 0.0
+    nus, Hs = [], []
+    for z, j in zip(Z, js, strict=True):
+        z, R_ = _check_z_R(z, R)
+        if not 0 <= j < n_landmarks(x):
+            raise ValueError(f"js: landmark index {j} out of range")
+        z_hat, H = observe(x, j)
+        nu = z - z_hat
+        nu[1] = _wrap(nu[1])
+        nus.append(nu)
+        Hs.append(H)
+    Hb = np.vstack(Hs)
+    nu = np.concatenate(nus)
+    PHt = P @ Hb.T
+    S = Hb @ PHt + np.kron(np.eye(k), R_)
+    return _correct(x, P, nu, 0.5 * (S + S.T), PHt)
+
+
+def update_known(
+    x: ArrayLike,
+    P: ArrayLike,
+    z: ArrayLike,
+    m: ArrayLike,
+    R: ArrayLike,
+    m_cov: ArrayLike | None = None,
+) -> tuple[Array, Array, float]:
+    """Correction with a landmark at a known position ``m`` (2,) not in the state (localisation).
+
+    ``m_cov`` (2, 2), the map's uncertainty, is added to the noise as ``H_m m_cov H_mᵀ``.
+    """
+    x, P = _state(x, P)
+    z, R = _check_z_R(z, R)
+    m = _vec(m, "m", 2)
+    z_hat, H_r, H_m = observe_point(x[:3], m)
+    Rt = R if m_cov is None else R + H_m @ np.asarray(m_cov, dtype=float) @ H_m.T
+    PHt = P[:, :3] @ H_r.T
+    S = H_r @ PHt[:3] + Rt
+    nu = z - z_hat
+    nu[1] = _wrap(nu[1])
+    return _correct(x, P, nu, 0.5 * (S + S.T), PHt)
+
+
+def _landmark_from_z(pose: Array, z: Array) -> tuple[Array, Array, Array]:
+    """Inverse observation: landmark in W and its Jacobians G_r (2, 3), G_z (2, 2)."""
+    r, phi = z
+    a = pose[2] + phi
+    c, s = math.cos(a), math.sin(a)
+    m = np.array([pose[0] + r * c, pose[1] + r * s])
+    G_r = np.array([[1.0, 0.0, -r * s], [0.0, 1.0, r * c]])
+    G_z = np.array([[c, -r * s], [s, r * c]])
+    return m, G_r, G_z
+
+
+def add_landmark(x: ArrayLike, P: ArrayLike, z: ArrayLike, R: ArrayLike) -> tuple[Array, Array]:
+    """Append a landmark first seen at ``z = [r, φ]`` (state augmentation).
+
+    The new landmark ``m = [x + r cos(θ+φ), y + r sin(θ+φ)]`` gets
+    ``P_mm = G_r P_rr G_rᵀ + G_z R G_zᵀ`` and the cross-covariances ``P_m· = G_r P_r·`` with the
+    robot and every other landmark (dropping them would make the filter overconfident).
+
+    Returns
+    -------
+    x : (n + 2,); P : (n + 2, n + 2)
+    """
+    x, P = _state(x, P)
+    z, R = _check_z_R(z, R)
+    m, G_r, G_z = _landmark_from_z(x[:3], z)
+    n = x.size
+    P_mx = G_r @ P[:3, :]  # (2, n)
+    P_mm = G_r @ P_mx[:, :3].T + G_z @ R @ G_z.T
+    P_new = np.empty((n + 2, n + 2))
+    P_new[:n, :n] = P
+    P_new[n:, :n] = P_mx
+    P_new[:n, n:] = P_mx.T
+    P_new[n:, n:] = 0.5 * (P_mm + P_mm.T)
+    return np.concatenate((x, m)), P_new
+
+
+# ------------------------------------------------------------------------------------- class
+@dataclass(frozen=True)
+class SLAMSettings:
+    """Settings of :class:`EKFSLAM`.
+
+    Attributes
+    ----------
+    gate_prob : χ² gate (2 dof) on the NIS of an update; beyond it the measurement is rejected
+        as an outlier and counted in ``rejected``.
+    confirm_sightings : a new landmark enters the state only after this many mutually
+        consistent sightings (within ``confirm_gate_prob``); 1 = textbook init on first sighting.
+        With 2, a single outlier range (MRCLAM: 0.5–3.6 % of rows) cannot seed a wrong landmark:
+        it is replaced by the next sighting and counted in ``rejected``.
+    confirm_gate_prob : χ² gate on the distance between two tentative positions.
+    joseph : Joseph-form covariance correction.
+    """
+
+    gate_prob: float = 0.999
+    confirm_sightings: int = 2
+    confirm_gate_prob: float = 0.999
+    joseph: bool = False
+
+    def __post_init__(self) -> None:
+        for name in ("gate_prob", "confirm_gate_prob"):
+            p = getattr(self, name)
+            if not 0.0 < p < 1.0:
+                raise ValueError(f"SLAMSettings.{name}: must be in (0, 1), got {p}")
+        if self.confirm_sightings < 1:
+            raise ValueError(
+                f"SLAMSettings.confirm_sightings: must be >= 1, got {self.confirm_sightings}"
+            )
+
+
+class EKFSLAM:
+    """EKF-SLAM with known association by landmark id (the camera's Naomark number).
+
+    Parameters
+    ----------
+    pose0 : (3,) initial X_WR
+    pose_cov0 : (3, 3) its covariance (default: 1e-6 I — the start defines the world frame)
+    settings : :class:`SLAMSettings`
+    known_landmarks : ``{id: (2,)}`` or ``{id: ((2,), (2, 2))}`` landmarks of a known map; they
+        are not estimated (localisation), their uncertainty is added to R.
+
+    Examples
+    --------
+    >>> s = EKFSLAM([0.0, 0.0, 0.0], settings=SLAMSettings(confirm_sightings=1))
+    >>> s.update_landmark(7, [2.0, 0.0], np.diag([0.01, 0.001]))
+    'initialised'
+    >>> s.predict_odometry([0.5, 0.0, 0.0], np.diag([1e-4, 1e-4, 1e-4]))
+    >>> s.update_landmark(7, [1.5, 0.0], np.diag([0.01, 0.001]))
+    'updated'
+    >>> sorted(s.landmarks()), s.updates
+    ([7], 1)
+    """
+
+    def __init__(
+        self,
+        pose0: ArrayLike,
+        pose_cov0: ArrayLike | None = None,
+        settings: SLAMSettings = SLAMSettings(),
+        known_landmarks: dict | None = None,
+    ) -> None:
+        pose0 = _vec(pose0, "pose0", 3).copy()
+        pose0[2] = _wrap(pose0[2])
+        P0 = np.eye(3) * 1e-6 if pose_cov0 is None else _cov(pose_cov0, "pose_cov0", 3)
+        self._x = pose0
+        self._P = np.array(P0, dtype=float)
+        self.settings = settings
+        self.id_to_index: dict[int, int] = {}
+        self._known: dict[int, tuple[Array, Array | None]] = {}
+        for lid, val in (known_landmarks or {}).items():
+            if isinstance(val, tuple):
+                pos, cov = _vec(val[0], f"known_landmarks[{lid}]", 2), _cov(val[1], "cov", 2)
+            else:
+                pos, cov = _vec(val, f"known_landmarks[{lid}]", 2), None
+            self._known[int(lid)] = (pos, cov)
+        self._tentative: dict[int, list[tuple[Array, Array]]] = {}
+        self._gate = gate_threshold(settings.gate_prob, 2)
+        self._confirm_gate = gate_threshold(settings.confirm_gate_prob, 2)
+        self._next_unknown = 10000
+        self.updates = 0
+        self.rejected = 0
+        self.initialised = 0
+        self.nis: list[float] = []
+
+    # -- read-only views
+    @property
+    def x(self) -> Array:
+        """(3 + 2L,) state (a copy)."""
+        return self._x.copy()
+
+    @property
+    def P(self) -> Array:
+        """(3 + 2L, 3 + 2L) covariance (a copy)."""
+        return self._P.copy()
+
+    @property
+    def pose(self) -> Array:
+        """(3,) estimated X_WR (a copy)."""
+        return self._x[:3].copy()
+
+    @property
+    def pose_cov(self) -> Array:
+        """(3, 3) covariance of the pose (a copy)."""
+        return self._P[:3, :3].copy()
+
+    def landmarks(self) -> dict[int, Array]:
+        """``{id: (2,) position in W}`` of the landmarks in the state (not the known map)."""
+        return {i: self._x[landmark_slice(j)].copy() for i, j in self.id_to_index.items()}
+
+    def landmark_cov(self, lid: int) -> Array:
+        """(2, 2) covariance of landmark ``lid``."""
+        if lid not in self.id_to_index:
+            raise KeyError(f"landmark id {lid} is not in the state")
+        sl = landmark_slice(self.id_to_index[lid])
+        return self._P[sl, sl].copy()
+
+    # -- prediction
+    def predict_odometry(self, delta_R: ArrayLike, Q: ArrayLike) -> None:
+        """Predict with a robot-frame increment (see :func:`predict_odometry`)."""
+        self._x, self._P = predict_odometry(self._x, self._P, delta_R, Q)
+
+    def predict_velocity(self, v: float, w: float, dt: float, M: ArrayLike) -> None:
+        """Predict with the arc model (see :func:`predict_velocity`)."""
+        self._x, self._P = predict_velocity(self._x, self._P, v, w, dt, M)
+
+    def predict_preintegrated(
+        self, v: ArrayLike, w: ArrayLike, dt: ArrayLike, M: ArrayLike
+    ) -> None:
+        """N arc steps at the cost of one (see :func:`preintegrate_velocity`)."""
+        delta, Q = preintegrate_velocity(v, w, dt, M)
+        self._x, self._P = predict_odometry(self._x, self._P, delta, Q)
+
+    # -- correction
+    def _valid_z(self, z: ArrayLike) -> Array | None:
+        z = np.asarray(z, dtype=float)
+        if z.shape != (2,) or not np.all(np.isfinite(z)) or z[0] <= 0.0:
+            return None
+        return z
+
+    def update_landmark(self, lid: int, z: ArrayLike, R: ArrayLike) -> str:
+        """Use one measurement ``z = [r, φ]`` of landmark ``lid``.
+
+        Returns
+        -------
+        ``"updated"`` (gated in, state corrected), ``"initialised"`` (landmark added),
+        ``"tentative"`` (first sighting(s) of a new landmark, waiting for confirmation) or
+        ``"rejected"`` (invalid z — NaN, inf, range ≤ 0 — or outside the χ² gate; counted in
+        ``rejected``, state untouched).
+
+        Raises
+        ------
+        ValueError
+            if ``R`` is not a finite symmetric positive-definite (2, 2) matrix.
+        """
+        R = np.asarray(R, dtype=float)
+        _check_z_R([1.0, 0.0], R)  # R errors are the caller's bug: raise, do not count
+        zz = self._valid_z(z)
+        if zz is None:
+            self.rejected += 1
+            return "rejected"
+        lid = int(lid)
+        x, P = self._x, self._P
+        if lid in self._known:
+            pos, cov = self._known[lid]
+            z_hat, H_r, H_m = observe_point(x[:3], pos)
+            Rt = R if cov is None else R + H_m @ cov @ H_m.T
+            PHt = P[:, :3] @ H_r.T
+            S = H_r @ PHt[:3] + Rt
+            nu = zz - z_hat
+            nu[1] = _wrap(nu[1])
+        elif lid in self.id_to_index:
+            nu, S, PHt = _sparse_innovation(x, P, zz, self.id_to_index[lid], R)
+        else:
+            return self._new_landmark(lid, zz, R)
+        S = 0.5 * (S + S.T)
+        d2 = float(nu @ np.linalg.solve(S, nu))
+        if not d2 <= self._gate:
+            self.rejected += 1
+            return "rejected"
+        H = R_ = None
+        if self.settings.joseph:
+            R_ = R
+            if lid in self._known:
+                H = np.zeros((2, x.size))
+                H[:, :3] = H_r
+                R_ = Rt
+            else:
+                H = observe(x, self.id_to_index[lid])[1]
+        self._x, self._P, nis = _correct(x, P, nu, S, PHt, self.settings.joseph, H, R_)
+        self.updates += 1
+        self.nis.append(nis)
+        return "updated"
+
+    def _new_landmark(self, lid: int, z: Array, R: Array) -> str:
+        if self.settings.confirm_sightings <= 1:
+            self._add(lid, z, R)
+            return "initialised"
+        m, G_r, G_z = _landmark_from_z(self._x[:3], z)
+        C = G_r @ self._P[:3, :3] @ G_r.T + G_z @ R @ G_z.T
+        seen = self._tentative.get(lid, [])
+        if seen:
+            m0, C0 = seen[-1]
+            d = m - m0
+            if d @ np.linalg.solve(C + C0, d) > self._confirm_gate:
+                # inconsistent: one of the two is an outlier; keep the newest, drop the rest
+                self.rejected += len(seen)
+                seen = []
+        seen = seen + [(m, C)]
+        if len(seen) >= self.settings.confirm_sightings:
+            self._tentative.pop(lid, None)
+            self._add(lid, z, R)
+            return "initialised"
+        self._tentative[lid] = seen
+        return "tentative"
+
+    def _add(self, lid: int, z: Array, R: Array) -> None:
+        self._x, self._P = add_landmark(self._x, self._P, z, R)
+        self.id_to_index[lid] = n_landmarks(self._x) - 1
+        self.initialised += 1
+
+    def update_unknown(self, z: ArrayLike, R: ArrayLike, *, gate: float | None = None):
+        """Unknown association: nearest neighbour with a χ² gate (ambiguous → rejected).
+
+        A measurement matching no landmark starts (or confirms) a tentative one; new ids are
+        ints from 10000 up. Returns ``(id | None, status)``.
+        """
+        R = np.asarray(R, dtype=float)
+        _check_z_R([1.0, 0.0], R)
+        zz = self._valid_z(z)
+        if zz is None:
+            self.rejected += 1
+            return None, "rejected"
+        j, _, status = nearest_neighbour(
+            self._x, self._P, zz, R, gate=self.settings.gate_prob if gate is None else gate
+        )
+        if status == "ambiguous":
+            self.rejected += 1
+            return None, "rejected"
+        if status == "match":
+            index_to_id = {v: k for k, v in self.id_to_index.items()}
+            lid = index_to_id[j]
+            return lid, self.update_landmark(lid, zz, R)
+        # new: does it confirm a tentative unknown landmark?
+        m, G_r, G_z = _landmark_from_z(self._x[:3], zz)
+        C = G_r @ self._P[:3, :3] @ G_r.T + G_z @ R @ G_z.T
+        best, best_d2 = None, self._confirm_gate
+        for lid, seen in self._tentative.items():
+            if lid < 10000:
+                continue
+            m0, C0 = seen[-1]
+            d = m - m0
+            d2 = float(d @ np.linalg.solve(C + C0, d))
+            if d2 <= best_d2:
+                best, best_d2 = lid, d2
+        if best is None:
+            best = self._next_unknown
+            self._next_unknown += 1
+        return best, self._new_landmark(best, zz, R)
