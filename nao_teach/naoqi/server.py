@@ -1,0 +1,257 @@
+"""``nao-teach serve``: the simulated NAO as a NAOqi endpoint over real libqi (DESIGN.md §6).
+
+The services of :mod:`nao_teach.naoqi.services` are registered on a ``qi.Session`` listening on
+``tcp://127.0.0.1:9559`` (loopback unless ``--host`` says otherwise), so any NAOqi client --
+``qi.Session().connect(url)``, ``nao_teach.connect("tcp://...")``, the paper's ``ALProxy`` --
+talks to the simulation exactly as to a robot.  A thread steps the world at real time, or
+``--speed`` times faster.
+
+libqi-python pitfalls handled here (DESIGN §4):
+
+* every service object is wrapped in an adapter class marked multi-threaded, so a blocking
+  ``moveTo`` from one client does not freeze ``getData`` from another (the backend's lock
+  keeps the simulation consistent);
+* methods take ``*args`` (libqi does not see default arguments) and check them themselves, so a
+  wrong call raises an error naming the call to the caller and the server goes on serving;
+* results are plain Python values; the image (bytes) and the sim-only laser buffer go through
+  typed signatures (``r`` = buffer), since a ``bytes`` inside a dynamic value arrives as text;
+* ``ALMemory.subscriber(name)`` returns an object with a real ``qi.Signal``.
+
+The server prints exactly ``listening on tcp://HOST:PORT`` (flushed) once it accepts calls and
+stops within 2 s on SIGINT or SIGTERM.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import sys
+import threading
+import time
+from typing import Any
+
+from nao_teach.naoqi.services import (
+    NAOqiError,
+    SimBackend,
+    make_services,
+)
+
+__all__ = ["SimServer", "main", "TYPED"]
+
+#: (service, method) -> (return signature, parameter signatures) for typed bindings
+TYPED: dict[tuple[str, str], tuple[str, list[str]]] = {
+    ("ALVideoDevice", "getImageRemote"): ("(iiiiiiriffff)", ["s"]),
+    ("ALVideoDevice", "getImageLocal"): ("(iiiiiiriffff)", ["s"]),
+    ("NaoTeachSim", "getLaserBuffer"): ("r", []),
+}
+
+
+def _import_qi() -> Any:
+    try:
+        import qi  # noqa: PLC0415 (lazy: qi is an optional extra)
+    except ImportError as exc:  # pragma: no cover
+        raise ImportError("nao-teach serve needs libqi-python: `pip install qi`") from exc
+    return qi
+
+
+def _forward(name: str, fn: Any) -> Any:
+    def method(self: Any, *args: Any) -> Any:
+        return fn(*args)
+
+    method.__name__ = name
+    method.__doc__ = fn.__doc__
+    return method
+
+
+def _adapter(service_name: str, svc: Any, qi: Any) -> Any:
+    """A multi-threaded qi-facing object forwarding to the service ``svc``."""
+    ns: dict[str, Any] = {"__qi_threading__": "multi", "__doc__": type(svc).__doc__}
+    for name in dir(svc):
+        if name.startswith("_"):
+            continue
+        fn = getattr(svc, name)
+        if not callable(fn):
+            continue
+        m = _forward(name, fn)
+        if (service_name, name) in TYPED:
+            ret, params = TYPED[(service_name, name)]
+            m = qi.bind(ret, params)(_typed(name, fn, params))
+        ns[name] = m
+    if service_name == "ALMemory":
+        ns.update(_memory_extras(svc, qi))
+    cls = type(f"Qi{service_name}", (), ns)
+    return cls()
+
+
+def _typed(name: str, fn: Any, params: list[str]) -> Any:
+    # A bound method needs an explicit parameter list (libqi matches it against the signature).
+    if not params:
+
+        def method0(self: Any) -> Any:
+            return fn()
+
+        method0.__name__ = name
+        return method0
+
+    def method1(self: Any, a: Any) -> Any:
+        return fn(a)
+
+    method1.__name__ = name
+    return method1
+
+
+def _memory_extras(svc: Any, qi: Any) -> dict[str, Any]:
+    """``subscriber(name)`` with a real ``qi.Signal`` fed by the simulation's signal."""
+    subs: dict[str, Any] = {}
+    lock = threading.Lock()
+
+    class QiSubscriber:
+        def __init__(self) -> None:
+            self.signal = qi.Signal()
+
+    def subscriber(self: Any, *args: Any) -> Any:
+        inner = svc.subscriber(*args)  # checks the arguments
+        with lock:
+            if inner.key not in subs:
+                qsub = QiSubscriber()
+                inner.signal.connect(lambda value, s=qsub: s.signal(value))
+                subs[inner.key] = qsub
+            return subs[inner.key]
+
+    subscriber.__name__ = "subscriber"
+    return {"subscriber": subscriber}
+
+
+class SimServer:
+    """The backend in real-time mode plus a listening ``qi.Session`` with every service.
+
+    Parameters
+    ----------
+    scenario, seed : as for :class:`~nao_teach.naoqi.services.SimBackend`
+    host, port : where to listen (port 0 = a free port; see :attr:`url`)
+    speed : simulated seconds per wall-clock second
+    """
+
+    def __init__(
+        self,
+        scenario: Any = "aisl_lab",
+        *,
+        host: str = "127.0.0.1",
+        port: int = 9559,
+        speed: float = 1.0,
+        seed: int | None = None,
+    ) -> None:
+        self.qi = _import_qi()
+        self.backend = SimBackend(scenario, seed=seed, realtime=True, speed=speed)
+        self.host, self.port = host, int(port)
+        self.session: Any = None
+        self.url = ""
+        self._ids: list[int] = []
+
+    def start(self) -> str:
+        """Listen, register the services, start the clock; returns ``tcp://HOST:PORT``."""
+        qi = self.qi
+        self.session = qi.Session()
+        try:
+            self.session.listenStandalone(f"tcp://{self.host}:{self.port}")
+        except RuntimeError as exc:
+            raise OSError(
+                f"nao-teach serve: cannot listen on tcp://{self.host}:{self.port}: {exc} "
+                f"(port in use? try --port 0 for a free one)"
+            ) from None
+        for name, svc in make_services(self.backend).items():
+            self._ids.append(self.session.registerService(name, _adapter(name, svc, qi)))
+        self.url = self._bound_url()
+        self.backend.start()
+        return self.url
+
+    def _bound_url(self) -> str:
+        for ep in self.session.endpoints():
+            ep = str(ep)
+            if ep.startswith("tcp://"):
+                host, port = ep[len("tcp://") :].rsplit(":", 1)
+                if self.host not in ("0.0.0.0", "::") or host == self.host:
+                    return f"tcp://{self.host}:{port}"
+                return f"tcp://{self.host}:{port}"
+        raise OSError(f"nao-teach serve: no tcp endpoint among {self.session.endpoints()}")
+
+    def stop(self, timeout: float = 1.0) -> None:
+        """Stop the clock and close the session (bounded by ``timeout`` s)."""
+        self.backend.stop(timeout=timeout / 2)
+        if self.session is not None:
+            for sid in self._ids:
+                try:
+                    self.session.unregisterService(sid)
+                except Exception:  # noqa: BLE001 - closing anyway
+                    pass
+            self._ids = []
+            t = threading.Thread(target=self.session.close, daemon=True)
+            t.start()
+            t.join(timeout / 2)
+            self.session = None
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``nao-teach serve [--scenario S] [--host H] [--port P] [--speed X] [--seed N]``."""
+    ap = argparse.ArgumentParser(
+        prog="nao-teach serve",
+        description="Serve the simulated NAO as a NAOqi endpoint over libqi.",
+    )
+    ap.add_argument("--scenario", default="aisl_lab", help="shipped name or a .json file")
+    ap.add_argument("--host", default="127.0.0.1", help="address to bind (default loopback)")
+    ap.add_argument("--port", type=int, default=9559, help="port (0 = any free port)")
+    ap.add_argument("--speed", type=float, default=1.0, help="simulated s per wall s (default 1)")
+    ap.add_argument("--seed", type=int, default=None, help="seed of every random draw")
+    args = ap.parse_args(argv)
+    os.environ.setdefault("QI_LOG_LEVEL", "error")
+    if not 0 <= args.port <= 65535:
+        print(f"nao-teach serve: --port {args.port} outside 0..65535", file=sys.stderr)
+        return 2
+    if not args.speed > 0:
+        print(f"nao-teach serve: --speed must be > 0, got {args.speed}", file=sys.stderr)
+        return 2
+    if args.host not in ("127.0.0.1", "localhost", "::1"):
+        print(
+            f"nao-teach serve: warning: listening on {args.host}, reachable from the network",
+            file=sys.stderr,
+        )
+    stop = threading.Event()
+
+    def on_signal(signum: int, frame: Any) -> None:
+        stop.set()
+
+    old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        try:
+            from nao_teach.sim.world import ScenarioError
+
+            server = SimServer(
+                args.scenario, host=args.host, port=args.port, speed=args.speed, seed=args.seed
+            )
+            url = server.start()
+        except (ScenarioError, OSError, ValueError, NAOqiError, ImportError) as exc:
+            print(f"nao-teach serve: {exc}", file=sys.stderr)
+            return 2
+        print(f"listening on {url}", flush=True)
+        print(
+            f"nao-teach serve: scenario {server.backend.scenario.name}, speed {args.speed}x, "
+            f"Ctrl-C to stop",
+            file=sys.stderr,
+            flush=True,
+        )
+        while not stop.wait(0.1):
+            pass
+        t0 = time.monotonic()
+        server.stop(timeout=1.0)
+        print(
+            f"nao-teach serve: stopped ({time.monotonic() - t0:.2f} s)", file=sys.stderr, flush=True
+        )
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
