@@ -44,8 +44,9 @@ class VFHConfig:
 
     ``n_sectors`` over the full circle; ``window`` [m] only points nearer than this count;
     ``robot_radius`` and ``safety`` [m] enlarge every point (VFH+); ``t_low``/``t_high``
-    hysteresis thresholds of the binary histogram (in units of the point magnitude, a point at
-    distance d weighs ``(window - d) / window`` in [0, 1]); ``fov`` [rad] half-angle of
+    hysteresis thresholds of the binary histogram (a point at distance d weighs
+    ``(window - d) / window``: the defaults block a sector when an enlarged obstacle is nearer
+    than 0.45 m and free it beyond 0.6 m); ``fov`` [rad] half-angle of
     directions the robot may choose (the laser sees ±120°; behind is unknown); ``mu_target``,
     ``mu_heading``, ``mu_previous`` cost weights (VFH+ eq. 14, μ1 > μ2 + μ3); ``speed`` [m/s]
     cruise speed; ``slow_distance`` [m] clearance ahead below which the speed drops linearly to
@@ -56,9 +57,9 @@ class VFHConfig:
     n_sectors: int = 72
     window: float = 1.0
     robot_radius: float = 0.15
-    safety: float = 0.12
-    t_low: float = 0.3
-    t_high: float = 0.6
+    safety: float = 0.08
+    t_low: float = 0.4
+    t_high: float = 0.55
     fov: float = np.deg2rad(110.0)
     mu_target: float = 5.0
     mu_heading: float = 2.0
@@ -95,11 +96,12 @@ def polar_histogram(points_R, config: VFHConfig | None = None) -> np.ndarray:
 
     Returns
     -------
-    h : (n_sectors,) density; sector k covers bearings ``[-π + kα, -π + (k+1)α)`` in R,
-        ``α = 2π / n_sectors``. Each point within the window adds its magnitude
-        ``(window - d) / window`` to every sector within the enlargement angle
-        ``asin((robot_radius + safety) / d)`` of its bearing (all sectors when it is inside the
-        enlarged radius).
+    h : (n_sectors,) obstacle density in [0, 1); sector k covers bearings
+        ``[-π + kα, -π + (k+1)α)`` in R, ``α = 2π / n_sectors``. Each point within the window
+        has magnitude ``(window - d) / window`` and marks every sector within the enlargement
+        angle ``asin((robot_radius + safety) / d)`` of its bearing (±90° when it is inside the
+        enlarged radius); a sector holds the largest magnitude marking it, so a
+        threshold ``t`` means "an enlarged obstacle nearer than ``window (1 - t)``".
     """
     config = config or VFHConfig()
     n = config.n_sectors
@@ -116,11 +118,14 @@ def polar_histogram(points_R, config: VFHConfig | None = None) -> np.ndarray:
     beta = np.arctan2(p[:, 1], p[:, 0])
     mag = (config.window - d) / config.window
     r_enl = config.robot_radius + config.safety
+    # Inside the enlarged radius asin saturates at π/2: the half-plane toward the point is
+    # blocked but the robot may still back away from it (blocking everything deadlocks).
     gamma = np.arcsin(np.clip(r_enl / d, 0.0, 1.0))
-    gamma = np.where(d <= r_enl, np.pi, gamma)
     centres = _sector_centres(n)
     diff = np.abs(wrap_angle(centres[None, :] - beta[:, None]))  # (N, n)
-    h = np.sum(np.where(diff <= gamma[:, None], mag[:, None], 0.0), axis=0)
+    # The strongest point per sector (not the sum): a laser returns many points per sector, and
+    # how many depends on range and beam spacing; the maximum makes the thresholds distances.
+    h = np.max(np.where(diff <= gamma[:, None], mag[:, None], 0.0), axis=0)
     return h
 
 
