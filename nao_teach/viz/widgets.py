@@ -214,3 +214,93 @@ def run_graded_tests(exercise: str, impl: str | None = None) -> Any:
     from nao_teach.grading import run_exercise_tests
 
     return run_exercise_tests(exercise, impl=impl_name(impl))
+
+
+# ----------------------------------------------------------------------------- recording runs
+def record(step: Callable[[], Any], sample: Callable[[], Any], n: int) -> list:
+    """``[sample()]`` then ``n`` times ``step(); sample()``: the samples of a run (n + 1 of them).
+
+    E.g. ``record(lambda: session.sleep(0.5), lambda: sim.getTruePose(), 40)``.
+    """
+    if n < 0:
+        raise ValueError(f"record: n must be ≥ 0, got {n}")
+    out = [sample()]
+    for _ in range(int(n)):
+        step()
+        out.append(sample())
+    return out
+
+
+def open_loop_walk(
+    scenario: Any = "aisl_lab_no_obstacle",
+    target: tuple[float, float, float] = (2.0, 0.0, 0.0),
+    *,
+    errors: Any = None,
+    seed: int | None = 0,
+    dt: float = 0.25,
+    max_time: float = 120.0,
+    heading_drift: float | None = None,
+    speed_scale: float | None = None,
+) -> dict:
+    """Walk ``target`` (relative, in R) open loop with ``SimNao.move_to`` and record the run.
+
+    Returns ``{"t": (N,), "truth": (N, 3), "odometry": (N, 3), "world": World}``; the walk ends
+    when the odometry reaches the target (as a real NAO's ``moveTo``), so ``truth[-1]`` shows
+    the drift of paper Fig. 2. ``heading_drift`` [rad/m] and ``speed_scale`` [-] (1 = exact
+    strides), when given, replace this robot's systematic errors drawn from ``errors``.
+    """
+    import numpy as np
+
+    from nao_teach.sim.nao import SimNao
+    from nao_teach.sim.world import World
+
+    world = World(scenario, seed=seed)
+    nao = SimNao(world, errors=errors)
+    if heading_drift is not None:
+        nao.heading_drift = float(heading_drift)
+    if speed_scale is not None:
+        nao.speed_scale = float(speed_scale)
+    nao.move_to(*target)
+    t, truth, odo = [world.time], [world.true_pose()], [nao.odometry()]
+    while nao.is_active() and world.time < max_time:
+        nao.step(dt)
+        t.append(world.time)
+        truth.append(world.true_pose())
+        odo.append(nao.odometry())
+    return {"t": np.array(t), "truth": np.array(truth), "odometry": np.array(odo), "world": world}
+
+
+def open_loop_explorer(
+    scenario: str = "aisl_lab_no_obstacle", distance: float = 2.0
+) -> ipywidgets.interactive:
+    """Sliders for the walking-error model (heading drift, stride scale, slip, seed) redrawing
+    the true path beside the odometry of a ``distance`` m open-loop walk (paper Fig. 2)."""
+    import numpy as np
+
+    from nao_teach.sim.nao import WalkErrorModel
+    from nao_teach.viz import plots, world
+
+    def draw(ax, heading_drift, stride_error, slip, seed):
+        err = WalkErrorModel(lateral_drift_std=0.0, slip_xy=slip, slip_theta=slip)
+        run = open_loop_walk(
+            scenario,
+            (distance, 0.0, 0.0),
+            errors=err,
+            seed=seed,
+            heading_drift=heading_drift,
+            speed_scale=1.0 + stride_error,
+        )
+        world.world_axes(scenario, ax=ax)
+        world.draw_world(ax, scenario, show_waypoints=False)
+        plots.plot_trajectories(ax, {"truth": run["truth"], "odometry": run["odometry"]})
+        gap = float(np.hypot(*(run["truth"][-1, :2] - run["odometry"][-1, :2])))
+        ax.set_title(f"open loop {distance:g} m: truth ends {gap:.2f} m from the odometry")
+
+    return interactive_plot(
+        draw,
+        figsize=(6.5, 4.5),
+        heading_drift=float_slider(0.12, -0.3, 0.3, 0.02, "heading drift [rad/m]"),
+        stride_error=float_slider(0.0, -0.1, 0.1, 0.01, "stride error [-]"),
+        slip=float_slider(0.008, 0.0, 0.04, 0.002, "slip [m/√s]"),
+        seed=int_slider(0, 0, 20, 1, "seed"),
+    )

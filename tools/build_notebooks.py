@@ -1,0 +1,510 @@
+"""Generate ``notebooks/NN_topic.ipynb`` from the cell lists below (outputs cleared).
+
+The notebooks are the course (issue 8, DESIGN §8). They are written here as plain Python lists
+of markdown and code cells so that their diffs are reviewable and they can be regenerated:
+
+    .venv/bin/python tools/build_notebooks.py            # write every notebook
+    .venv/bin/python tools/build_notebooks.py 01 05      # only these
+    .venv/bin/python tools/build_notebooks.py --check    # exit 1 if a notebook is out of date
+
+Rules the cells keep: import the package and the student's exercise module (``IMPL`` toggle),
+never define library code (no ``def``; one-line lambdas at most), respect ``NAO_TEACH_FAST=1``,
+say in one friendly line when an exercise is not attempted yet (``vwid.try_student`` /
+``vwid.attempt``) and still run to the end, and finish with the exercise's graded tests.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import nbformat
+
+ROOT = Path(__file__).resolve().parents[1]
+NB_DIR = ROOT / "notebooks"
+
+
+def md(text: str) -> nbformat.NotebookNode:
+    return nbformat.v4.new_markdown_cell(text.strip("\n"))
+
+
+def code(text: str) -> nbformat.NotebookNode:
+    return nbformat.v4.new_code_cell(text.strip("\n"))
+
+
+def setup(module: str | None) -> nbformat.NotebookNode:
+    """The first code cell of every notebook: imports, FAST and the IMPL toggle."""
+    load = (
+        f'ex = vwid.load_exercise("{module}", IMPL)  # your functions live in ex.*'
+        if module
+        else ""
+    )
+    return code(
+        f"""
+%matplotlib inline
+import os
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+import nao_teach
+from nao_teach.viz import animate as va
+from nao_teach.viz import plots as vp
+from nao_teach.viz import widgets as vwid
+from nao_teach.viz import world as vw
+
+FAST = os.environ.get("NAO_TEACH_FAST") == "1"  # shorter simulations (the test suite sets it)
+# Which implementation to use: "exercises" (your work) or "solutions" (the reference answers).
+IMPL = os.environ.get("NAO_TEACH_IMPL", "exercises")
+{load}
+"""
+    )
+
+
+def grade(exercise: str) -> list[nbformat.NotebookNode]:
+    return [
+        md(
+            f"""
+## Grade yourself
+
+The cell below runs the graded tests of `{exercise}` against your `exercises/` (or whatever
+`IMPL` says) and prints a scoreboard. From a terminal: `nao-teach grade --impl exercises`.
+"""
+        ),
+        code(f'result = vwid.run_graded_tests("{exercise}", IMPL)'),
+    ]
+
+
+# =============================================================================== 00 welcome
+def nb_00() -> list:
+    return [
+        md(
+            r"""
+# 00 · Welcome: a NAO that builds a map while it walks
+
+**Objectives** — after this notebook you can
+
+* say what the system of Wen et al. (2014) does, and which part each notebook rebuilds;
+* open a session on the simulated NAO and call NAOqi's own services (`ALMotion`, `ALMemory`,
+  `ALLaser`, `ALSonar`, `ALLandMarkDetection`, `ALVideoDevice`) — the very calls a real NAO
+  answers;
+* draw the world, the robot and what its sensors see;
+* work through the course and get graded.
+
+**The paper's system in one picture** (paper Fig. 7): the NAO walks towards a goal; its
+*camera* tells landmarks (recognised) from obstacles; its *laser head* (Hokuyo URG-04LX)
+measures them and **k-means** groups the laser points into objects (eqs. 7–8); **EKF-SLAM**
+estimates the robot pose and the landmark positions (eqs. 1–6); a **PI controller** reduces the
+gap between where the robot should be and where it is; **sonar** stops and turns it when an
+obstacle is closer than 0.3 m.
+
+| step | notebook | exercise |
+|---|---|---|
+| walking and odometry | 01 | `ex01_motion` |
+| laser and k-means (eqs. 7–8) | 02 | `ex02_kmeans` |
+| camera: landmark or obstacle? | 03 | `ex03_vision` |
+| Kalman filters | 04 | `ex04_kalman` |
+| EKF-SLAM (eqs. 1–6) | 05 | `ex05_ekf_slam` |
+| PI controller | 06 | `ex06_pi` |
+| obstacle avoidance | 07 | `ex07_avoidance` |
+| the full mission (Fig. 7) | 08 | `ex08_mission` |
+| the real NAO | 09 | — |
+"""
+        ),
+        setup(None),
+        md(
+            r"""
+## The simulated room
+
+`aisl_lab` is the paper's room (about 2 m × 4 m): two landmarks (green labels) and one obstacle
+(red; hatched when it can be pushed over). The circle is the start, the star the goal.
+"""
+        ),
+        code(
+            """
+session = nao_teach.connect("sim://aisl_lab", seed=0)
+world = session.backend.world  # the simulator behind the session (simulation only)
+ax = vw.world_axes(world)
+vw.draw_world(ax, world)
+vw.draw_robot(ax, world.true_pose(), label="NAO")
+plt.show()
+"""
+        ),
+        md(
+            r"""
+## NAOqi calls — the same on `sim://` and on a robot
+
+`nao_teach.connect("sim://aisl_lab")` gives an in-process session; on a robot it is
+`nao_teach.connect("tcp://<robot-ip>:9559")` and nothing else changes. `ALMotion.moveTo(x, y, θ)`
+walks in the robot frame R (x forward, y left, metres and radians) and blocks until done — in
+simulation the call advances simulated time, so it returns at once.
+"""
+        ),
+        code(
+            """
+motion = session.service("ALMotion")
+memory = session.service("ALMemory")
+sim = session.service("NaoTeachSim")  # simulation only: the ground truth
+
+motion.wakeUp()
+print("odometry  getRobotPosition(True):", np.round(motion.getRobotPosition(True), 3))
+motion.moveTo(0.4, 0.0, 0.0)
+print("after moveTo(0.4, 0, 0):         ", np.round(motion.getRobotPosition(True), 3))
+print("true pose (simulation only):     ", np.round(sim.getTruePose(), 3))
+"""
+        ),
+        md(
+            r"""
+## The sensors
+
+* **Laser** — `ALMemory.getData("Device/Laser/Value")`: 682 rows
+  `[length_mm, angle_rad, x_mm, y_mm]`, beam *i* at $(i-384)\,2\pi/1024$; rows that pass the
+  filters first, then `[0, 0, 0, 0]`.
+* **Sonar** — left and right distances in metres, 0.25–2.55 m, 60° cones.
+* **Camera** — `LandmarkDetected`: for each mark its angles $(\alpha, \beta)$ and sizes in
+  radians and its ID; and the image itself from `ALVideoDevice`.
+"""
+        ),
+        code(
+            """
+laser = session.service("ALLaser")
+laser.laserON()
+session.service("ALSonar").subscribe("welcome")
+session.service("ALLandMarkDetection").subscribe("welcome")
+session.sleep(0.3)  # let the sensors publish (10 Hz laser and sonar, 5 Hz camera)
+
+rows = memory.getData("Device/Laser/Value")
+left = memory.getData("Device/SubDeviceList/US/Left/Sensor/Value")
+right = memory.getData("Device/SubDeviceList/US/Right/Sensor/Value")
+marks = memory.getData("LandmarkDetected")
+print("first laser rows:", rows[:3])
+print(f"sonar: left {left:.2f} m, right {right:.2f} m")
+print("marks seen:", [m[1][0] for m in marks[1]] if marks else "none")
+
+X = sim.getTruePose()
+ax = vw.world_axes(world)
+vw.draw_world(ax, world)
+vw.draw_camera_fov(ax, X)
+vw.draw_sonar(ax, X, left, right)
+vw.draw_scan(ax, X, rows, beams=True)
+vw.draw_robot(ax, X)
+ax.legend(loc="upper right", fontsize=8)
+plt.show()
+"""
+        ),
+        md(
+            r"""
+What the camera sees (320 × 240, rendered from the 2-D world) with the detected marks circled:
+"""
+        ),
+        code(
+            """
+video = session.service("ALVideoDevice")
+handle = video.subscribeCamera("welcome", 0, 1, 11, 5)  # top camera, 320x240, RGB, 5 fps
+w, h, layers, *_ , data = video.getImageRemote(handle)[:7]
+image = np.frombuffer(data, np.uint8).reshape(h, w, layers)
+fig, ax = plt.subplots(figsize=(5, 3.8))
+vp.plot_image(ax, image, [m[0][1:5] + m[1] for m in marks[1]] if marks else [])
+plt.show()
+"""
+        ),
+        md(
+            r"""
+## Try it: the laser's detecting length
+
+The paper limits the laser to 20–1500 mm (Table 3). Move the slider: `ALLaser.setDetectingLength`
+drops the rows beyond it.
+"""
+        ),
+        code(
+            """
+vwid.interactive_plot(
+    lambda ax, max_mm: (
+        laser.setDetectingLength(20, max_mm),
+        session.sleep(0.1),
+        vw.world_axes(world, ax=ax),
+        vw.draw_world(ax, world),
+        vw.draw_scan(ax, sim.getTruePose(), memory.getData("Device/Laser/Value"), beams=True),
+        vw.draw_robot(ax, sim.getTruePose()),
+    ),
+    max_mm=vwid.int_slider(1500, 200, 5600, 100, "detecting length [mm]"),
+)
+"""
+        ),
+        md(
+            r"""
+## A walk, animated
+
+`ALMotion.move(vx, vy, ω)` is non-blocking; `session.sleep(dt)` lets simulated time pass. The
+black path is the truth, the orange one what the robot's odometry believes.
+"""
+        ),
+        code(
+            """
+motion.move(0.08, 0.0, 0.12)
+samples = vwid.record(
+    lambda: session.sleep(0.5),
+    lambda: (sim.getTruePose(), motion.getRobotPosition(True)),
+    12 if FAST else 40,
+)
+motion.stopMove()
+truth = np.array([s[0] for s in samples])
+odometry = np.array([s[1] for s in samples])
+va.show(va.animate_run(world, truth, odom_poses=odometry, max_frames=12 if FAST else 40))
+"""
+        ),
+        md(
+            r"""
+## How to work through the course
+
+1. Open the notebooks in order (`make lab`). Each one starts with its objectives, explains with
+   the paper's equations and plots, and has **your turn** cells naming the functions to write
+   in `exercises/exNN_topic.py`.
+2. Until you write a function, the notebook says so in one line and shows the reference
+   behaviour instead, so every notebook runs to the end.
+3. To compare with the reference answers run with `NAO_TEACH_IMPL=solutions` (or change `IMPL`
+   in the first cell).
+4. The last cell of each notebook grades that exercise. From a terminal:
+   `nao-teach grade --impl exercises` grades them all.
+
+Here is the grader on exercise 01 (everything is "not attempted yet" until you start):
+"""
+        ),
+        *grade("ex01")[1:],
+    ]
+
+
+# =============================================================================== 01 motion
+def nb_01() -> list:
+    return [
+        md(
+            r"""
+# 01 · Motion and odometry: why an open-loop NAO drifts
+
+**Objectives**
+
+* know NAO's walk: omnidirectional velocity commands, its limits, the blocking `moveTo`;
+* tell **odometry** (what `getRobotPosition(True)` reports) from the truth;
+* see why an open-loop walk drifts (paper Fig. 2) and how big the drift is;
+* write the odometry motion model $X' = X \oplus \delta$ and its Jacobians — **exercise 01**;
+* propagate the pose uncertainty $P' = F_x P F_x^\top + F_u Q F_u^\top$ (paper eq. 2).
+"""
+        ),
+        setup("ex01_motion"),
+        md(
+            r"""
+## NAO's walk
+
+NAOqi's walk limits for NAO v4: MaxStepX 0.08 m, MaxStepY 0.16 m, MaxStepTheta 0.524 rad, about
+two steps a second — top speed ≈ 0.1 m/s forward. `ALMotion.moveTo(x, y, θ)` walks to a target
+given in the robot frame R **relative to where the odometry believes the robot is**; it stops
+when the odometry says it arrived. The real robot slips, its strides are a little longer or
+shorter than planned and it curves to one side: it ends somewhere else.
+"""
+        ),
+        code(
+            """
+from nao_teach.sim.nao import WalkErrorModel, WalkLimits
+
+print(WalkLimits())
+run = vwid.open_loop_walk("aisl_lab_no_obstacle", (2.0, 0.0, 0.0), seed=3)
+gap = np.hypot(*(run["truth"][-1, :2] - run["odometry"][-1, :2]))
+ax = vw.world_axes("aisl_lab_no_obstacle")
+vw.draw_world(ax, "aisl_lab_no_obstacle", show_waypoints=False)
+vp.plot_trajectories(ax, {"truth": run["truth"], "odometry": run["odometry"]})
+ax.set_title(f"moveTo(2, 0, 0): the robot ends {gap:.2f} m from where it believes it is")
+plt.show()
+"""
+        ),
+        md(
+            r"""
+## Paper Fig. 2: many walks
+
+Each seed is another robot on another day: its heading drift, stride error and slips differ.
+The end points scatter by tens of centimetres around the 2 m target; the ellipse is their
+2σ sample covariance.
+"""
+        ),
+        code(
+            """
+ends = np.array(
+    [
+        vwid.open_loop_walk("aisl_lab_no_obstacle", (2.0, 0.0, 0.0), seed=s)["truth"][-1]
+        for s in range(6 if FAST else 25)
+    ]
+)
+target = run["odometry"][-1]
+fig, ax = plt.subplots(figsize=(5, 4))
+ax.plot(ends[:, 0], ends[:, 1], "k.", label="true end points")
+ax.plot(*target[:2], "*", color="tab:purple", ms=14, label="where odometry ends")
+vp.covariance_ellipse(ax, ends.mean(axis=0), np.cov(ends[:, :2].T), n_sigma=2.0, color="k")
+ax.set_aspect("equal")
+ax.legend(fontsize=8)
+ax.set_title(f"mean miss {np.mean(np.hypot(*(ends[:, :2] - target[:2]).T)):.2f} m")
+plt.show()
+"""
+        ),
+        md(
+            r"""
+### Try it: the walking-error model
+
+Heading drift (rad per metre walked), stride error and slip. Which one makes the biggest miss
+after 2 m?
+"""
+        ),
+        code("vwid.open_loop_explorer()"),
+        md(
+            r"""
+## The odometry motion model
+
+Between two readings of `getRobotPosition(True)` the robot moved by a small increment
+$\delta = [\Delta x, \Delta y, \Delta\theta]$ expressed in its own frame R *at the start* of
+the step. The new pose is the composition
+
+$$
+X' = X \oplus \delta = \begin{bmatrix} x + \cos\theta\,\Delta x - \sin\theta\,\Delta y \\
+y + \sin\theta\,\Delta x + \cos\theta\,\Delta y \\ \operatorname{wrap}(\theta + \Delta\theta)
+\end{bmatrix}
+$$
+
+and its Jacobians, which carry the uncertainty forward (paper eq. 2), are
+
+$$
+F_x = \frac{\partial X'}{\partial X} = \begin{bmatrix}
+1 & 0 & -\sin\theta\,\Delta x - \cos\theta\,\Delta y \\
+0 & 1 & \cos\theta\,\Delta x - \sin\theta\,\Delta y \\ 0 & 0 & 1 \end{bmatrix}, \qquad
+F_u = \frac{\partial X'}{\partial \delta} = \begin{bmatrix} \cos\theta & -\sin\theta & 0 \\
+\sin\theta & \cos\theta & 0 \\ 0 & 0 & 1 \end{bmatrix}.
+$$
+
+### Your turn — exercise 01
+
+In `exercises/ex01_motion.py` write
+
+* `wrap_angle(a)` — an angle into $[-\pi, \pi)$;
+* `compose(X_WR, delta_R)` — the motion model above;
+* `motion_jacobians(X_WR, delta_R)` — $F_x$ and $F_u$.
+
+Then re-run the cells below.
+"""
+        ),
+        code(
+            """
+from nao_teach import geometry
+from nao_teach.estimation import ekf_slam
+
+print("wrap_angle(3π/2) =", vwid.try_student(ex.wrap_angle, 3 * np.pi / 2))
+print("compose facing +y, 1 m forward:",
+      vwid.try_student(ex.compose, np.array([0.0, 0.0, np.pi / 2]), np.array([1.0, 0.0, 0.0])))
+"""
+        ),
+        md(
+            r"""
+### Dead reckoning with your `compose`
+
+Take the odometry readings of the walk above, turn them into increments
+$\delta_k = X_{k-1}^{-1} \oplus X_k$, and chain them again with your `compose`: you must land on
+the odometry (not on the truth — integrating odometry cannot remove its drift).
+"""
+        ),
+        code(
+            """
+compose = vwid.attempt(ex.compose, geometry.compose)
+odo = run["odometry"]
+deltas = [geometry.between(a, b) for a, b in zip(odo[:-1], odo[1:])]
+X = odo[0]
+chained = [X]
+for d in deltas:
+    X = compose(X, d)
+    chained.append(X)
+chained = np.array(chained)
+print(f"largest gap to the odometry: {np.abs(chained - odo).max():.2e}")
+"""
+        ),
+        md(
+            r"""
+### Uncertainty grows: $P' = F_x P F_x^\top + F_u Q F_u^\top$
+
+$Q$ is the covariance of one increment (here 5 mm along, 4 mm across and 0.02 rad per 0.25 s
+step — big enough to cover the walking errors). With your Jacobians the 2σ ellipses grow along
+the path; the true end points of the many walks above should lie mostly inside the last one.
+"""
+        ),
+        code(
+            """
+jacobians = vwid.attempt(ex.motion_jacobians, ekf_slam.jacobians_odometry)
+Q = np.diag([0.005, 0.004, 0.02]) ** 2
+P = np.zeros((3, 3))
+covs = [P]
+for X, d in zip(odo[:-1], deltas):
+    F_x, F_u = jacobians(X, d)
+    P = F_x @ P @ F_x.T + F_u @ Q @ F_u.T
+    covs.append(P)
+ax = vw.world_axes("aisl_lab_no_obstacle")
+vw.draw_world(ax, "aisl_lab_no_obstacle", show_waypoints=False)
+vp.plot_trajectory(ax, odo, covs=np.array(covs), every=12, color="tab:orange", label="odometry")
+ax.plot(ends[:, 0], ends[:, 1], "k.", label="true end points")
+ax.legend(fontsize=8)
+plt.show()
+"""
+        ),
+        md("## The walk, animated"),
+        code(
+            """
+va.show(va.animate_run("aisl_lab_no_obstacle", run["truth"], odom_poses=run["odometry"],
+                       covs=np.array(covs), est_poses=run["odometry"], times=run["t"],
+                       max_frames=12 if FAST else 40, title="open loop"))
+"""
+        ),
+        *grade("ex01"),
+    ]
+
+
+NOTEBOOKS = {
+    "00_welcome": nb_00,
+    "01_motion_and_odometry": nb_01,
+}
+
+
+def build(name: str) -> nbformat.NotebookNode:
+    nb = nbformat.v4.new_notebook()
+    nb.cells = NOTEBOOKS[name]()
+    for i, c in enumerate(nb.cells):
+        c["id"] = f"{name[:2]}-{i:02d}"  # stable ids: regenerating gives the same file
+    nb.metadata = {
+        "kernelspec": {
+            "display_name": "Python 3 (ipykernel)",
+            "language": "python",
+            "name": "python3",
+        },
+        "language_info": {"name": "python"},
+    }
+    return nb
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("only", nargs="*", help="notebook prefixes (e.g. 01 05); default: all")
+    ap.add_argument("--check", action="store_true", help="fail if a notebook differs")
+    args = ap.parse_args(argv)
+    names = [n for n in NOTEBOOKS if not args.only or any(n.startswith(p) for p in args.only)]
+    stale = []
+    NB_DIR.mkdir(exist_ok=True)
+    for name in names:
+        text = nbformat.writes(build(name)) + "\n"
+        path = NB_DIR / f"{name}.ipynb"
+        if args.check:
+            if not path.exists() or path.read_text() != text:
+                stale.append(path.name)
+        else:
+            path.write_text(text)
+            print(f"wrote {path.relative_to(ROOT)}")
+    if stale:
+        print("out of date (run tools/build_notebooks.py):", ", ".join(stale))
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
