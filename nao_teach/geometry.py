@@ -21,6 +21,10 @@ __all__ = [
     "range_bearing",
     "from_range_bearing",
     "ray_cast",
+    "ray_hits",
+    "ray_hits_dirs",
+    "ray_cast_dirs",
+    "ray_cast_fan",
 ]
 
 Array = NDArray[np.float64]
@@ -76,9 +80,7 @@ def inverse(X_AB: ArrayLike) -> Array:
     """Inverse pose ``X_BA`` of ``X_AB`` (3,)."""
     a = np.asarray(X_AB, dtype=float)
     c, s = np.cos(a[2]), np.sin(a[2])
-    return np.array(
-        [-c * a[0] - s * a[1], s * a[0] - c * a[1], float(wrap_angle(-a[2]))]
-    )
+    return np.array([-c * a[0] - s * a[1], s * a[0] - c * a[1], float(wrap_angle(-a[2]))])
 
 
 def between(X_WA: ArrayLike, X_WB: ArrayLike) -> Array:
@@ -119,6 +121,80 @@ def from_range_bearing(X_WR: ArrayLike, z: ArrayLike) -> Array:
     return np.stack([X[0] + z[..., 0] * np.cos(ang), X[1] + z[..., 0] * np.sin(ang)], axis=-1)
 
 
+def ray_hits(
+    origin: ArrayLike,
+    angles: ArrayLike,
+    segments: ArrayLike | None = None,
+    circles: ArrayLike | None = None,
+) -> Array:
+    """Distances from one origin along many rays to every segment and circle (vectorised).
+
+    Parameters
+    ----------
+    origin : (2,) ray origin in W [m]
+    angles : (n,) ray directions in W [rad]
+    segments : (m, 2, 2) segment end points in W [m], or None
+    circles : (k, 3) rows ``[cx, cy, radius]`` in W [m], or None
+
+    Returns
+    -------
+    t : (n, m + k) distance [m] along ray i to primitive j (segments first, then circles),
+        ``inf`` where ray i misses j. For a circle it is the entry point (the visible surface).
+
+    Notes
+    -----
+    A ray starting inside a circle does not hit that circle (the sensor's own body is never
+    seen); rays parallel to a segment miss it.
+    """
+    ang = np.asarray(angles, dtype=float).reshape(-1)
+    return ray_hits_dirs(origin, np.cos(ang), np.sin(ang), segments, circles)
+
+
+def ray_hits_dirs(
+    origin: ArrayLike,
+    dx: Array,
+    dy: Array,
+    segments: ArrayLike | None = None,
+    circles: ArrayLike | None = None,
+) -> Array:
+    """:func:`ray_hits` for rays given by unit direction components ``dx``, ``dy`` (n,) each.
+
+    For callers that cast the same fan many times (the laser): they precompute the directions.
+    """
+    parts = _ray_parts(origin, dx, dy, segments, circles)
+    if not parts:
+        return np.full((dx.shape[0], 0), np.inf)
+    return parts[0] if len(parts) == 1 else np.concatenate(parts, axis=1)
+
+
+def _ray_parts(origin, dx, dy, segments, circles) -> list[Array]:
+    """[t_segments (n, m), t_circles (n, k)] (each only if present); see :func:`ray_hits`."""
+    o = np.asarray(origin, dtype=float).reshape(2)
+    parts = []
+    # One errstate for the whole cast: parallel rays divide by 0 (-> inf/nan, rejected below),
+    # rays missing a circle take sqrt of a negative (-> nan, rejected below).
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if segments is not None and len(segments):
+            seg = np.asarray(segments, dtype=float).reshape(-1, 2, 2)
+            ax, ay = seg[:, 0, 0] - o[0], seg[:, 0, 1] - o[1]  # a - o, (m,)
+            ex, ey = seg[:, 1, 0] - seg[:, 0, 0], seg[:, 1, 1] - seg[:, 0, 1]
+            # o + t d = a + u e  ->  t = cross(a-o, e)/cross(d, e), u = cross(a-o, d)/cross(d, e)
+            inv = 1.0 / (dx[:, None] * ey - dy[:, None] * ex)  # (n, m)
+            t = (ax * ey - ay * ex) * inv
+            u = (ax * dy[:, None] - ay * dx[:, None]) * inv
+            # nan/inf from parallel rays fail these comparisons; tiny den gives t > any range
+            parts.append(np.where((t > 1e-9) & (u >= 0.0) & (u <= 1.0), t, np.inf))
+        if circles is not None and len(circles):
+            cir = np.asarray(circles, dtype=float).reshape(-1, 3)
+            ocx, ocy = o[0] - cir[:, 0], o[1] - cir[:, 1]  # (k,)
+            b = dx[:, None] * ocx + dy[:, None] * ocy  # (n, k)  d·(o-c)
+            c = ocx * ocx + ocy * ocy - cir[:, 2] ** 2  # (k,) > 0 when o is outside
+            t = -b - np.sqrt(b * b - c)  # nan where the ray's line misses the circle
+            # a ray starting inside a circle (c <= 0) never hits it: the sensor's own body
+            parts.append(np.where((t > 1e-9) & (c > 0.0), t, np.inf))
+    return parts
+
+
 def ray_cast(
     origin: ArrayLike,
     angles: ArrayLike,
@@ -144,51 +220,133 @@ def ray_cast(
     Notes
     -----
     A ray starting inside a circle does not hit that circle (the sensor's own body is never
-    seen); rays parallel to a segment miss it.
+    seen); rays parallel to a segment miss it. See :func:`ray_hits` for every hit of every ray.
     """
-    o = np.asarray(origin, dtype=float)
-    ang = np.asarray(angles, dtype=float)
-    d = np.stack([np.cos(ang), np.sin(ang)], axis=-1)  # (n, 2)
-    n = d.shape[0]
+    ang = np.asarray(angles, dtype=float).reshape(-1)
+    return ray_cast_dirs(origin, np.cos(ang), np.sin(ang), max_range, segments, circles)
+
+
+def ray_cast_dirs(
+    origin: ArrayLike,
+    dx: Array,
+    dy: Array,
+    max_range: float,
+    segments: ArrayLike | None = None,
+    circles: ArrayLike | None = None,
+) -> tuple[Array, NDArray[np.int64]]:
+    """:func:`ray_cast` for rays given by unit direction components ``dx``, ``dy`` (n,) each."""
+    n = dx.shape[0]
     best = np.full(n, np.inf)
     hit = np.full(n, -1, dtype=np.int64)
-    m = 0
-    if segments is not None and len(segments):
-        seg = np.asarray(segments, dtype=float).reshape(-1, 2, 2)
-        m = seg.shape[0]
-        a = seg[:, 0, :]  # (m, 2)
-        e = seg[:, 1, :] - a  # (m, 2)
-        ao = a - o  # (m, 2)
-        # Solve o + t d = a + u e  ->  t = cross(ao, e)/cross(d, e), u = cross(ao, d)/cross(d, e)
-        den = d[:, 0, None] * e[None, :, 1] - d[:, 1, None] * e[None, :, 0]  # (n, m)
-        num_t = ao[None, :, 0] * e[None, :, 1] - ao[None, :, 1] * e[None, :, 0]  # (1, m)
-        num_u = ao[None, :, 0] * d[:, 1, None] - ao[None, :, 1] * d[:, 0, None]  # (n, m)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = num_t / den
-            u = num_u / den
-        ok = (np.abs(den) > 1e-12) & (t > 1e-9) & (u >= 0.0) & (u <= 1.0)
-        t = np.where(ok, t, np.inf)
+    offset = 0
+    rows = np.arange(n)
+    for t in _ray_parts(origin, dx, dy, segments, circles):
         j = np.argmin(t, axis=1)
-        tj = t[np.arange(n), j]
+        tj = t[rows, j]
         better = tj < best
-        best[better] = tj[better]
-        hit[better] = j[better]
-    if circles is not None and len(circles):
-        cir = np.asarray(circles, dtype=float).reshape(-1, 3)
-        oc = o - cir[:, :2]  # (k, 2)
-        b = d @ oc.T  # (n, k)  d·(o-c)
-        c = np.sum(oc * oc, axis=1) - cir[:, 2] ** 2  # (k,)
-        disc = b * b - c[None, :]
-        with np.errstate(invalid="ignore"):
-            t = -b - np.sqrt(disc)
-        ok = (disc >= 0.0) & (c[None, :] > 0.0) & (t > 1e-9)
-        t = np.where(ok, t, np.inf)
-        j = np.argmin(t, axis=1)
-        tj = t[np.arange(n), j]
-        better = tj < best
-        best[better] = tj[better]
-        hit[better] = m + j[better]
-    far = best > max_range
+        best = np.where(better, tj, best)
+        hit = np.where(better, j + offset, hit)
+        offset += t.shape[1]
+    far = ~(best <= max_range)
     best[far] = np.inf
     hit[far] = -1
+    return best, hit
+
+
+def _arcs(lo: Array, hi: Array, owner: NDArray[np.int64]) -> tuple[Array, Array, NDArray[np.int64]]:
+    """Angular intervals [lo, hi] that may run past ±π, split into pieces inside [-π, π]."""
+    two_pi = 2.0 * np.pi
+    past_hi = hi > np.pi
+    past_lo = lo < -np.pi
+    los = [np.maximum(lo, -np.pi), lo[past_lo] + two_pi, np.full(int(past_hi.sum()), -np.pi)]
+    his = [np.minimum(hi, np.pi), np.full(int(past_lo.sum()), np.pi), hi[past_hi] - two_pi]
+    owns = [owner, owner[past_lo], owner[past_hi]]
+    return np.concatenate(los), np.concatenate(his), np.concatenate(owns)
+
+
+def ray_cast_fan(
+    angles: ArrayLike,
+    dx: Array,
+    dy: Array,
+    max_range: float,
+    segments: ArrayLike | None = None,
+    circles: ArrayLike | None = None,
+) -> tuple[Array, NDArray[np.int64]]:
+    """:func:`ray_cast` from the origin for a fan of rays sorted by angle (a laser scan).
+
+    Same results as ``ray_cast(zeros(2), angles, ...)``, but each primitive is tested only
+    against the rays inside the angle it subtends, so the work grows with the rays that can hit,
+    not rays × primitives (faster for rooms with many primitives).
+
+    Parameters
+    ----------
+    angles : (n,) ray angles [rad], ascending, in [-π, π], in the frame of the primitives
+    dx, dy : (n,) ``cos(angles)``, ``sin(angles)`` (precomputed by the caller)
+    max_range, segments, circles : as :func:`ray_cast`, in the rays' frame (origin at 0)
+    """
+    A = np.asarray(angles, dtype=float)
+    n = A.shape[0]
+    best = np.full(n, np.inf)
+    hit = np.full(n, -1, dtype=np.int64)
+    seg = np.zeros((0, 2, 2)) if segments is None else np.asarray(segments, float).reshape(-1, 2, 2)
+    cir = np.zeros((0, 3)) if circles is None else np.asarray(circles, float).reshape(-1, 3)
+    m, k = seg.shape[0], cir.shape[0]
+    eps = 1e-9
+    los, his, owns = [], [], []
+    if m:
+        ap = np.arctan2(seg[:, 0, 1], seg[:, 0, 0])
+        aq = np.arctan2(seg[:, 1, 1], seg[:, 1, 0])
+        lo, hi = np.minimum(ap, aq), np.maximum(ap, aq)
+        wrap = hi - lo > np.pi  # the segment passes behind, across ±π: arc hi .. lo + 2π
+        lo, hi = np.where(wrap, hi, lo), np.where(wrap, lo + 2 * np.pi, hi)
+        parts = _arcs(lo - eps, hi + eps, np.arange(m))
+        los.append(parts[0]), his.append(parts[1]), owns.append(parts[2])
+    if k:
+        dc = np.hypot(cir[:, 0], cir[:, 1])
+        out = np.flatnonzero(dc > cir[:, 2])  # rays from inside a circle never hit it
+        half = np.arcsin(cir[out, 2] / dc[out])
+        ac = np.arctan2(cir[out, 1], cir[out, 0])
+        parts = _arcs(ac - half - eps, ac + half + eps, out + m)
+        los.append(parts[0]), his.append(parts[1]), owns.append(parts[2])
+    if not los:
+        return best, hit
+    lo, hi, own = np.concatenate(los), np.concatenate(his), np.concatenate(owns)
+    i0 = np.searchsorted(A, lo, "left")
+    cnt = np.maximum(np.searchsorted(A, hi, "right") - i0, 0)
+    tot = int(cnt.sum())
+    if tot == 0:
+        return best, hit
+    # (ray, primitive) candidate pairs, ray indices i0 .. i0 + cnt - 1 for each interval
+    prim = np.repeat(own, cnt)
+    beam = np.arange(tot) - np.repeat(np.cumsum(cnt) - cnt - i0, cnt)
+    bx, by = dx[beam], dy[beam]
+    t = np.full(tot, np.inf)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        iss = prim < m
+        if m and iss.any():
+            s = prim[iss]
+            ax, ay = seg[s, 0, 0], seg[s, 0, 1]
+            ex, ey = seg[s, 1, 0] - ax, seg[s, 1, 1] - ay
+            inv = 1.0 / (bx[iss] * ey - by[iss] * ex)
+            ts = (ax * ey - ay * ex) * inv
+            us = (ax * by[iss] - ay * bx[iss]) * inv
+            t[iss] = np.where((ts > 1e-9) & (us >= 0.0) & (us <= 1.0), ts, np.inf)
+        ic = ~iss
+        if k and ic.any():
+            c = prim[ic] - m
+            cx, cy, r = cir[c, 0], cir[c, 1], cir[c, 2]
+            b = -(bx[ic] * cx + by[ic] * cy)
+            tc = -b - np.sqrt(b * b - (cx * cx + cy * cy - r * r))
+            t[ic] = np.where(tc > 1e-9, tc, np.inf)
+    good = np.flatnonzero(t <= max_range)
+    if good.size == 0:
+        return best, hit
+    t, beam, prim = t[good], beam[good], prim[good]
+    order = np.lexsort((t, beam))  # by ray, nearest first
+    bs = beam[order]
+    first = np.ones(bs.shape[0], dtype=bool)
+    first[1:] = bs[1:] != bs[:-1]
+    sel = order[first]
+    best[beam[sel]] = t[sel]
+    hit[beam[sel]] = prim[sel]
     return best, hit

@@ -126,7 +126,7 @@ class SimNao:
         errors: WalkErrorModel | None = None,
         rng: np.random.Generator | None = None,
         *,
-        control_dt: float = 0.02,
+        control_dt: float = 0.1,
     ) -> None:
         self.world = world
         self.limits = limits or WalkLimits()

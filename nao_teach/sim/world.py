@@ -545,7 +545,7 @@ class World:
     #: an obstacle counts as moved when its centre moved more than this [m].
     MOVED_THRESHOLD = 0.01
 
-    def __init__(self, scenario: Any, *, dt: float = 0.01, seed: int | None = None) -> None:
+    def __init__(self, scenario: Any, *, dt: float = 0.02, seed: int | None = None) -> None:
         if not (isinstance(dt, (int, float)) and 0 < dt <= 0.1):
             raise ValueError(f"World: dt must be in (0, 0.1] s, got {dt!r}")
         self.scenario = load_scenario(scenario)
@@ -557,6 +557,9 @@ class World:
         self._acc = 0.0
         self._v_R = np.zeros(3)
         self._last_sep: dict[int, float] = {}
+        #: bumped whenever anything may have moved; keys :meth:`memo`
+        self.version = 0
+        self._memo: dict[str, tuple[int, Any]] = {}
 
         sc = self.scenario
         space = pymunk.Space()
@@ -726,6 +729,7 @@ class World:
             ctrl.angular_velocity = wz
             space.step(dt)
             self._steps += 1
+            self.version += 1
             self.time = self._steps * dt
 
     # ------------------------------------------------------------------------------- queries
@@ -750,6 +754,19 @@ class World:
             b.position, b.angle = (x, y), th
             b.velocity, b.angular_velocity = (0.0, 0.0), 0.0
         self.space.reindex_shapes_for_body(self.robot_body)
+        self.version += 1
+
+    def memo(self, key: str, compute: Any) -> Any:
+        """``compute()``, cached until the world changes (a step or a teleport).
+
+        Sensors use it to share one noise-free ray cast of an instant (laser and sonar).
+        """
+        hit = self._memo.get(key)
+        if hit is not None and hit[0] == self.version:
+            return hit[1]
+        value = compute()
+        self._memo[key] = (self.version, value)
+        return value
 
     def obstacle_poses(self) -> Array:
         """(n_obstacles, 3) current ``[x, y, angle]`` of every obstacle (static ones fixed)."""

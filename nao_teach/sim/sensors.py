@@ -1,0 +1,484 @@
+"""The NAO's simulated sensors: URG-04LX laser head, chest sonars and the top camera.
+
+Every sensor reads the :class:`~nao_teach.sim.world.World`'s outlines (``world.geometry()``; the
+robot's own body is not in them, so it is never seen) and casts all its rays at once with
+:func:`nao_teach.geometry.ray_cast` — no pymunk query per beam. Values come in NAOqi's units and
+layouts (DESIGN.md §4): the laser in ``Device/Laser/Value`` rows of integer millimetres, sonar in
+metres, landmark detections in the ``LandmarkDetected`` layout, images as RGB ``uint8``.
+
+Noise is drawn from the ``rng`` argument; ``rng=None`` gives noise-free values.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from itertools import repeat
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from nao_teach.geometry import ray_cast, ray_cast_dirs, ray_cast_fan, ray_hits
+
+from .world import World
+
+__all__ = [
+    "STEP_FIRST",
+    "STEP_LAST",
+    "STEP_CENTER",
+    "STEPS_PER_REV",
+    "N_BEAMS",
+    "OPENING_ANGLE_MIN",
+    "OPENING_ANGLE_MAX",
+    "DETECTING_LENGTH_MIN_MM",
+    "DETECTING_LENGTH_MAX_MM",
+    "SONAR_MIN",
+    "SONAR_MAX",
+    "SONAR_CONE",
+    "SONAR_AIM",
+    "SONAR_X",
+    "LaserConfig",
+    "laser_angles",
+    "laser_ranges",
+    "laser_ranges_pymunk",
+    "laser_rows",
+    "sonar",
+    "CameraModel",
+    "landmark_detections",
+    "landmark_detected_value",
+    "render_image",
+    "camera_column_angles",
+]
+
+Array = NDArray[np.float64]
+
+# ------------------------------------------------------------------------------------ laser
+
+#: URG-04LX steps: angle of step i is (i - STEP_CENTER) * 2π / STEPS_PER_REV, valid 44..725.
+STEP_FIRST = 44
+STEP_LAST = 725
+STEP_CENTER = 384
+STEPS_PER_REV = 1024
+N_BEAMS = STEP_LAST - STEP_FIRST + 1  # 682 beams over 240°
+#: ``ALLaser.setOpeningAngle`` limits [rad] and ``setDetectingLength`` limits [mm].
+OPENING_ANGLE_MIN = -2.356
+OPENING_ANGLE_MAX = 2.092
+DETECTING_LENGTH_MIN_MM = 20
+DETECTING_LENGTH_MAX_MM = 5600
+_LASER_ANGLES = (np.arange(STEP_FIRST, STEP_LAST + 1) - STEP_CENTER) * (2 * np.pi / STEPS_PER_REV)
+_LASER_ANGLES.flags.writeable = False
+_LASER_DX, _LASER_DY = np.cos(_LASER_ANGLES), np.sin(_LASER_ANGLES)
+_ORIGIN = np.zeros(2)
+#: above this many primitives the angular-interval caster beats the dense one (measured)
+_FAN_ABOVE = 10
+_URG_MAX = DETECTING_LENGTH_MAX_MM / 1000.0
+
+
+def laser_angles() -> Array:
+    """Beam angles (682,) [rad] in R: ``(i - 384) · 2π/1024`` for steps i = 44..725."""
+    return _LASER_ANGLES.copy()
+
+
+@dataclass(frozen=True)
+class LaserConfig:
+    """ALLaser settings and the URG-04LX noise model.
+
+    Attributes
+    ----------
+    min_angle, max_angle : opening angle [rad] (``setOpeningAngle``); beams outside are dropped
+    min_length_mm, max_length_mm : detecting length [mm, int] (``setDetectingLength``)
+    sigma_near : range noise std [m] below 1 m (the URG's ±10 mm accuracy read as ±2σ)
+    sigma_far_frac : relative range noise std beyond 1 m (±1 % read as ±2σ)
+
+    The defaults are NAOqi's (all 682 beams, 20–5600 mm); :meth:`paper` gives Table 3's.
+    """
+
+    min_angle: float = OPENING_ANGLE_MIN
+    max_angle: float = OPENING_ANGLE_MAX
+    min_length_mm: int = DETECTING_LENGTH_MIN_MM
+    max_length_mm: int = DETECTING_LENGTH_MAX_MM
+    sigma_near: float = 0.005
+    sigma_far_frac: float = 0.005
+
+    def __post_init__(self) -> None:
+        for name in ("min_angle", "max_angle", "sigma_near", "sigma_far_frac"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v)):
+                raise ValueError(f"LaserConfig.{name}: must be a finite number, got {v!r}")
+        if not (
+            OPENING_ANGLE_MIN - 1e-9 <= self.min_angle < self.max_angle <= OPENING_ANGLE_MAX + 1e-9
+        ):
+            raise ValueError(
+                f"LaserConfig: opening angle must satisfy {OPENING_ANGLE_MIN} <= min_angle < "
+                f"max_angle <= {OPENING_ANGLE_MAX} rad, got [{self.min_angle}, {self.max_angle}]"
+            )
+        for name in ("min_length_mm", "max_length_mm"):
+            v = getattr(self, name)
+            if not isinstance(v, (int, np.integer)) or isinstance(v, bool):
+                raise ValueError(f"LaserConfig.{name}: must be an integer [mm], got {v!r}")
+        lo, hi = DETECTING_LENGTH_MIN_MM, DETECTING_LENGTH_MAX_MM
+        if not (lo <= self.min_length_mm < self.max_length_mm <= hi):
+            raise ValueError(
+                f"LaserConfig: detecting length must satisfy {lo} <= min_length_mm < "
+                f"max_length_mm <= {hi} mm, got [{self.min_length_mm}, {self.max_length_mm}]"
+            )
+        if self.sigma_near < 0 or self.sigma_far_frac < 0:
+            raise ValueError("LaserConfig: noise levels must be >= 0")
+
+    @classmethod
+    def paper(cls) -> LaserConfig:
+        """Paper Table 3: detecting length 20–1500 mm, opening angle −90°…90°."""
+        return cls(
+            min_angle=-math.pi / 2, max_angle=math.pi / 2, min_length_mm=20, max_length_mm=1500
+        )
+
+
+def _true_scan(world: World) -> tuple[Array, NDArray[np.int64]]:
+    """Noise-free (ranges (682,), hit index (682,)) of the current instant, cached per instant.
+
+    The world is turned into R (a few primitives) rather than turning the 682 beams into W, so
+    the beam directions are constants.
+    """
+
+    def compute() -> tuple[Array, NDArray[np.int64]]:
+        X = world.true_pose()
+        g = world.geometry()
+        c, s = math.cos(X[2]), math.sin(X[2])
+        Rt = np.array([[c, -s], [s, c]])  # p_R = (p_W - t) @ Rt
+        segs = (g.segments - X[:2]) @ Rt
+        circ = g.circles.copy()
+        circ[:, :2] = (circ[:, :2] - X[:2]) @ Rt
+        if segs.shape[0] + circ.shape[0] > _FAN_ABOVE:
+            return ray_cast_fan(_LASER_ANGLES, _LASER_DX, _LASER_DY, _URG_MAX, segs, circ)
+        return ray_cast_dirs(_ORIGIN, _LASER_DX, _LASER_DY, _URG_MAX, segs, circ)
+
+    return world.memo("laser", compute)
+
+
+def laser_ranges(
+    world: World, rng: np.random.Generator | None = None, config: LaserConfig | None = None
+) -> Array:
+    """Ranges of all 682 beams (682,) [m] from the robot's true pose; ``inf`` where nothing is hit.
+
+    Filters are not applied (see :func:`laser_rows`); only the URG's physical 5.6 m limit is.
+    With ``rng`` the URG noise of ``config`` is added to the hits.
+    """
+    cfg = config or _DEFAULT_LASER
+    r = _true_scan(world)[0]
+    if rng is None:
+        return r.copy()
+    noise = rng.standard_normal(N_BEAMS)
+    sigma = np.where(r < 1.0, cfg.sigma_near, cfg.sigma_far_frac * r)
+    with np.errstate(invalid="ignore"):  # inf * 0 where nothing is hit: stays inf below
+        noisy = np.maximum(r + sigma * noise, 0.0)
+    return np.where(np.isfinite(r), noisy, np.inf)
+
+
+def laser_ranges_pymunk(world: World, max_range: float = DETECTING_LENGTH_MAX_MM / 1000.0) -> Array:
+    """The peer of :func:`laser_ranges`: one pymunk ``segment_query_first`` per beam (slow).
+
+    Used by the tests (agreement beam by beam) and the benchmark (speed ratio).
+    """
+    X = world.true_pose()
+    flt = world.not_robot_filter()
+    space = world.space
+    o = (float(X[0]), float(X[1]))
+    out = np.full(N_BEAMS, np.inf)
+    for i, a in enumerate((X[2] + _LASER_ANGLES).tolist()):
+        end = (o[0] + max_range * math.cos(a), o[1] + max_range * math.sin(a))
+        q = space.segment_query_first(o, end, 0.0, flt)
+        if q is not None:
+            out[i] = q.alpha * max_range
+    return out
+
+
+_DEFAULT_LASER = LaserConfig()
+_PAD = (0, 0, 0, 0)
+
+
+def laser_rows(
+    world: World, config: LaserConfig | None = None, rng: np.random.Generator | None = None
+) -> list[list]:
+    """The scan as ``ALMemory.getData("Device/Laser/Value")`` gives it (DESIGN.md §4).
+
+    Returns
+    -------
+    list of 682 rows ``[length_mm: int, angle_rad: float, x_mm: int, y_mm: int]`` in R. Rows of
+    beams inside the opening angle whose (noisy, rounded) length is inside the detecting length
+    come first, in step order; the rest are ``[0, 0, 0, 0]``.
+    """
+    cfg = config or _DEFAULT_LASER
+    r = laser_ranges(world, rng, cfg)
+    with np.errstate(invalid="ignore"):
+        length = np.where(np.isfinite(r), np.rint(r * 1000.0), -1.0).astype(np.int64)
+    ok = (
+        (_LASER_ANGLES >= cfg.min_angle)
+        & (_LASER_ANGLES <= cfg.max_angle)
+        & (length >= cfg.min_length_mm)
+        & (length <= cfg.max_length_mm)
+    )
+    L = length[ok]
+    a = _LASER_ANGLES[ok]
+    x = np.rint(L * _LASER_DX[ok]).astype(np.int64)
+    y = np.rint(L * _LASER_DY[ok]).astype(np.int64)
+    rows = list(map(list, zip(L.tolist(), a.tolist(), x.tolist(), y.tolist(), strict=True)))
+    rows.extend(map(list, repeat(_PAD, N_BEAMS - len(rows))))
+    return rows
+
+
+# ------------------------------------------------------------------------------------ sonar
+
+#: NAO v4 sonar: range [m], cone width [rad], aim off the forward axis [rad] and the
+#: transducers' distance ahead of the robot origin [m] (on the chest).
+SONAR_MIN = 0.25
+SONAR_MAX = 2.55
+SONAR_CONE = math.radians(60.0)
+SONAR_AIM = math.radians(25.0)
+SONAR_X = 0.05
+SONAR_SIGMA = 0.01
+_SONAR_LEFT = np.flatnonzero(np.abs(_LASER_ANGLES - SONAR_AIM) <= SONAR_CONE / 2)
+_SONAR_RIGHT = np.flatnonzero(np.abs(_LASER_ANGLES + SONAR_AIM) <= SONAR_CONE / 2)
+
+
+def sonar(world: World, rng: np.random.Generator | None = None) -> tuple[float, float]:
+    """Left and right sonar distances [m], as ``Device/SubDeviceList/US/{Left,Right}/Sensor/Value``.
+
+    Each is the nearest echo in a 60° cone aimed ±25° off R's x-axis (left positive): the nearest
+    of the outline points met by the rays of that cone, measured from the chest transducer
+    (:data:`SONAR_X` ahead of the origin). The rays are the laser's 0.35°-spaced beams (the same
+    instant's cast is shared). Nothing within range reads :data:`SONAR_MAX` (2.55 m, NAOqi's
+    "nothing seen"); an echo closer than :data:`SONAR_MIN` reads :data:`SONAR_MIN` (the sonar
+    cannot measure nearer, but sees that something is there). With ``rng`` a 1 cm Gaussian noise
+    is added to in-range echoes.
+    """
+    r = _true_scan(world)[0]
+    out = []
+    for cone in (_SONAR_LEFT, _SONAR_RIGHT):
+        rc = r[cone]
+        # distance from the transducer at (SONAR_X, 0) to each hit point r (cos a, sin a)
+        d2 = rc * rc - 2.0 * SONAR_X * rc * _LASER_DX[cone] + SONAR_X * SONAR_X
+        d = math.sqrt(float(np.min(d2))) if np.isfinite(rc).any() else math.inf
+        if not d <= SONAR_MAX:
+            out.append(SONAR_MAX)
+            continue
+        if rng is not None:
+            d += SONAR_SIGMA * float(rng.standard_normal())
+        out.append(min(max(d, SONAR_MIN), SONAR_MAX))
+    return out[0], out[1]
+
+
+# ----------------------------------------------------------------------------------- camera
+
+
+@dataclass(frozen=True)
+class CameraModel:
+    """NAO v4 top camera, looking level from the head (DESIGN.md §4).
+
+    Attributes
+    ----------
+    hfov, vfov : field of view [rad] (60.9° × 47.6°)
+    height : optical centre above the floor [m]; in 2-D it sits on R's origin
+    max_range : farthest detectable landmark [m] (ALLandMarkDetection needs a mark of a few pixels)
+    angle_noise : std of alpha and beta [rad]; size_noise : relative std of sizeX, sizeY
+    name : camera name reported in ``LandmarkDetected``
+    """
+
+    hfov: float = math.radians(60.9)
+    vfov: float = math.radians(47.6)
+    height: float = 0.5
+    max_range: float = 3.0
+    angle_noise: float = 0.005
+    size_noise: float = 0.02
+    name: str = "CameraTop"
+
+    def __post_init__(self) -> None:
+        for n in ("hfov", "vfov", "height", "max_range"):
+            v = getattr(self, n)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise ValueError(f"CameraModel.{n}: must be > 0, got {v!r}")
+        if self.hfov >= math.pi or self.vfov >= math.pi:
+            raise ValueError("CameraModel: field of view must be < 180°")
+
+    def pose_robot(self) -> list[float]:
+        """Camera pose in FRAME_ROBOT as NAOqi's Position6D ``[x, y, z, wx, wy, wz]``."""
+        return [0.0, 0.0, float(self.height), 0.0, 0.0, 0.0]
+
+
+def landmark_detections(
+    world: World, camera: CameraModel | None = None, rng: np.random.Generator | None = None
+) -> list:
+    """Marks of the landmarks the camera sees now, in ``LandmarkDetected``'s MarkInfo layout.
+
+    A landmark is seen when it lies within ``max_range``, entirely inside the horizontal field of
+    view, its vertical centre inside the vertical one, and the ray to its centre hits it first
+    (not occluded). Obstacles are never reported.
+
+    Returns
+    -------
+    list of ``[[0, alpha, beta, sizeX, sizeY, heading], [markID]]``, nearest first. alpha: bearing
+    of the centre [rad], positive left; beta: angle of its vertical centre below the optical
+    axis [rad] (NAOqi's pitch sign); sizeX = sizeY = ``2 atan(size / (2 d))`` with ``size`` the
+    landmark's diameter and ``d`` the distance to its centre, so ``d = size / (2 tan(sizeX/2))``;
+    heading 0.
+    """
+    cam = camera or _DEFAULT_CAMERA
+    sc = world.scenario
+    if not sc.landmarks:
+        return []
+    X = world.true_pose()
+    centers = np.array([lm.shape.center for lm in sc.landmarks])
+    rel = centers - X[:2]
+    d = np.hypot(rel[:, 0], rel[:, 1])
+    alpha = (np.arctan2(rel[:, 1], rel[:, 0]) - X[2] + np.pi) % (2 * np.pi) - np.pi
+    diam = np.array([lm.shape.diameter for lm in sc.landmarks])
+    size = 2.0 * np.arctan2(diam / 2.0, d)
+    heights = np.array([lm.height for lm in sc.landmarks])
+    beta = np.arctan2(cam.height - heights / 2.0, d)
+    cand = (
+        (d <= cam.max_range)
+        & (np.abs(alpha) + size / 2 <= cam.hfov / 2)
+        & (np.abs(beta) <= cam.vfov / 2)
+    )
+    idx = np.flatnonzero(cand)
+    if idx.size == 0:
+        return []
+    g = world.geometry()
+    _, hit = ray_cast(X[:2], X[2] + alpha[idx], cam.max_range + 1.0, g.segments, g.circles)
+    owners = g.owners
+    out = []
+    for j, h in zip(idx.tolist(), hit.tolist(), strict=True):
+        lm = sc.landmarks[j]
+        if h < 0 or owners[h] != ("landmark", lm.id):
+            continue  # occluded
+        a, b, sx = float(alpha[j]), float(beta[j]), float(size[j])
+        if rng is not None:
+            n = rng.standard_normal(3)
+            a += cam.angle_noise * float(n[0])
+            b += cam.angle_noise * float(n[1])
+            sx *= 1.0 + cam.size_noise * float(n[2])
+        out.append((float(d[j]), [[0, a, b, sx, sx, 0.0], [int(lm.id)]]))
+    out.sort(key=lambda t: t[0])
+    return [m for _, m in out]
+
+
+def landmark_detected_value(
+    world: World,
+    camera: CameraModel | None = None,
+    t: float = 0.0,
+    rng: np.random.Generator | None = None,
+    *,
+    X_WR: Any = None,
+) -> list:
+    """``ALMemory.getData("LandmarkDetected")``: ``[]`` when nothing is seen, else
+    ``[[ts_s, ts_us], marks, cameraPose_robot, cameraPose_world, "CameraTop"]``.
+
+    ``t`` is the time stamp [s]; ``X_WR`` the pose used for ``cameraPose_world`` (NAOqi's
+    FRAME_WORLD is the odometry frame: pass the odometry; defaults to the true pose).
+    """
+    cam = camera or _DEFAULT_CAMERA
+    marks = landmark_detections(world, cam, rng)
+    if not marks:
+        return []
+    X = world.true_pose() if X_WR is None else np.asarray(X_WR, dtype=float)
+    ts_s = int(math.floor(t))
+    ts_us = int(round((t - ts_s) * 1e6))
+    if ts_us >= 1_000_000:
+        ts_s, ts_us = ts_s + 1, ts_us - 1_000_000
+    pose_w = [float(X[0]), float(X[1]), float(cam.height), 0.0, 0.0, float(X[2])]
+    return [[ts_s, ts_us], marks, cam.pose_robot(), pose_w, cam.name]
+
+
+_DEFAULT_CAMERA = CameraModel()
+
+#: Colours of the rendered background (unsaturated, never in the landmark palette).
+CEILING_COLOR = (228, 228, 222)
+FLOOR_COLORS = ((150, 140, 126), (136, 127, 114))
+FLOOR_TILE = 0.5  # floor checker tile [m]
+
+
+def camera_column_angles(camera: CameraModel, width: int) -> Array:
+    """Bearing in R (positive left) of each image column's centre (width,) [rad] (pinhole)."""
+    f = (width / 2.0) / math.tan(camera.hfov / 2.0)
+    u = np.arange(width) + 0.5
+    return np.arctan((width / 2.0 - u) / f)
+
+
+def render_image(
+    world: World, camera: CameraModel | None = None, width: int = 320, height: int = 240
+) -> NDArray[np.uint8]:
+    """Render what the camera sees, by column ray casting: (height, width, 3) RGB uint8.
+
+    Each column casts one ray and meets every wall and object on it; from the farthest to the
+    nearest, each paints its rows between the floor (``v = cy + f h / Z``) and its top
+    (``v = cy - f (H - h) / Z``), with Z the depth along the optical axis, so nearer objects
+    hide farther ones and the apparent height falls as 1/distance. Object colours are the
+    scenario's, times a shading factor in [0.8, 1] (faces turned away are darker). Below the
+    horizon the floor is a dull checker, above it a pale ceiling.
+    """
+    cam = camera or _DEFAULT_CAMERA
+    if not (isinstance(width, int) and isinstance(height, int) and width >= 8 and height >= 8):
+        raise ValueError(
+            f"render_image: width and height must be integers >= 8, got {width}x{height}"
+        )
+    X = world.true_pose()
+    g = world.geometry()
+    alpha = camera_column_angles(cam, width)
+    ang = X[2] + alpha
+    cos_a = np.cos(alpha)
+    fy = (height / 2.0) / math.tan(cam.vfov / 2.0)
+    cy = height / 2.0
+    v = np.arange(height) + 0.5  # row centres
+
+    img = np.empty((height, width, 3), dtype=np.uint8)
+    img[: int(cy)] = CEILING_COLOR
+    # Floor: where each pixel's ray meets the ground, in W, coloured by a checker.
+    rows = v[v > cy]
+    zf = cam.height * fy / (rows - cy)  # (r,) depth of the floor point
+    dist = zf[:, None] / cos_a[None, :]
+    gx = X[0] + dist * np.cos(ang)[None, :]
+    gy = X[1] + dist * np.sin(ang)[None, :]
+    checker = (np.floor(gx / FLOOR_TILE) + np.floor(gy / FLOOR_TILE)).astype(np.int64) & 1
+    fc = np.asarray(FLOOR_COLORS, dtype=np.uint8)
+    img[height - rows.size :] = fc[checker]
+
+    T = ray_hits(X[:2], ang, g.segments, g.circles)  # (W, P)
+    P = T.shape[1]
+    if P == 0:
+        return img
+    colors = np.concatenate([g.seg_color, g.circ_color]).astype(np.float64)
+    heights = np.concatenate([g.seg_height, g.circ_height])
+    # Shading: |cos| between the ray and the surface normal.
+    d = np.stack([np.cos(ang), np.sin(ang)], axis=-1)  # (W, 2)
+    m = g.segments.shape[0]
+    shade = np.ones_like(T)
+    if m:
+        e = g.segments[:, 1] - g.segments[:, 0]
+        nrm = np.stack([-e[:, 1], e[:, 0]], axis=-1) / np.linalg.norm(e, axis=1)[:, None]
+        shade[:, :m] = np.abs(d @ nrm.T)
+    if g.circles.shape[0]:
+        with np.errstate(invalid="ignore"):
+            px = X[0] + T[:, m:] * d[:, 0:1]
+            py = X[1] + T[:, m:] * d[:, 1:2]
+            nx = (px - g.circles[:, 0]) / g.circles[:, 2]
+            ny = (py - g.circles[:, 1]) / g.circles[:, 2]
+            shade[:, m:] = np.abs(nx * d[:, 0:1] + ny * d[:, 1:2])
+    shade = 0.8 + 0.2 * np.nan_to_num(shade, nan=1.0).clip(0.0, 1.0)
+
+    finite = np.isfinite(T)
+    n_layers = int(finite.sum(axis=1).max())
+    order = np.argsort(-np.where(finite, T, -1.0), axis=1)  # farthest first, misses last
+    cols = np.arange(width)
+    n_hits = finite.sum(axis=1)
+    for k in range(n_layers):  # farthest hit of every column first, the nearest paints last
+        pk = order[:, k]
+        valid = k < n_hits
+        Z = T[cols, pk] * cos_a
+        valid &= np.isfinite(Z) & (Z > 1e-3)
+        Zs = np.where(valid, Z, 1.0)
+        top = cy - fy * (heights[pk] - cam.height) / Zs
+        bot = cy + fy * cam.height / Zs
+        mask = (v[:, None] >= top[None, :]) & (v[:, None] < bot[None, :]) & valid[None, :]
+        col = np.clip(colors[pk] * shade[cols, pk][:, None], 0, 255).astype(np.uint8)  # (W, 3)
+        img = np.where(mask[:, :, None], col[None, :, :], img)
+    return img
