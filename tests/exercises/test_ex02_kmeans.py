@@ -1,0 +1,136 @@
+"""Graded: exercise 02, laser rows to points and k-means (paper eqs. 7–8), against scikit-learn."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from gradelib import as_array, check_close, fmt
+
+pytestmark = pytest.mark.timeout(20)
+
+
+def laser_like_rows(rng, n_pad=30):
+    """NAOqi-shaped rows of three round objects in front of the robot, then padding."""
+    rows = []
+    for cx, cy, rad in [(0.8, 0.4, 0.06), (1.2, -0.5, 0.08), (0.5, -0.1, 0.05)]:
+        bearing = np.arctan2(cy, cx)
+        for a in np.linspace(-1.2, 1.2, 25):
+            px = cx - rad * np.cos(bearing + a)
+            py = cy - rad * np.sin(bearing + a)
+            px, py = px + rng.normal(0, 0.003), py + rng.normal(0, 0.003)
+            ang = float(np.arctan2(py, px))
+            rows.append(
+                [
+                    int(round(1000 * np.hypot(px, py))),
+                    ang,
+                    int(round(1000 * px)),
+                    int(round(1000 * py)),
+                ]
+            )
+    rows.sort(key=lambda r: r[1])
+    rows += [[0, 0.0, 0, 0]] * n_pad
+    return rows
+
+
+def blobs(seed=3):
+    rng = np.random.default_rng(seed)
+    centres = np.array([[0.8, 0.4], [1.2, -0.5], [0.5, -0.1], [1.5, 0.6]])
+    return np.concatenate([c + rng.normal(0, 0.04, (40, 2)) for c in centres])
+
+
+def inertia(points, means, labels):
+    return float(((points - means[labels]) ** 2).sum())
+
+
+@pytest.mark.points(2)
+def test_laser_rows_to_points(ex):
+    rows = laser_like_rows(np.random.default_rng(0))
+    pts = ex.laser_rows_to_points(rows)
+    n_real = sum(1 for r in rows if r[0] > 0)
+    pts = as_array(pts, (n_real, 2), f"laser_rows_to_points of {n_real} beams + 30 padding rows")
+    ref = np.array([[r[2], r[3]] for r in rows if r[0] > 0]) / 1000.0
+    check_close(pts, ref, "points in metres (x_mm/1000, y_mm/1000)", atol=2e-3)
+    # NAOqi hands over a list of lists; an all-padding scan has no points at all.
+    empty = ex.laser_rows_to_points([[0, 0.0, 0, 0]] * 5)
+    assert np.asarray(empty).reshape(-1, 2).shape == (0, 2), (
+        f"a scan of padding rows only should give 0 points, got {fmt(empty)}"
+    )
+
+
+@pytest.mark.points(2)
+def test_assign_nearest_mean(ex):
+    pts = np.array([[0.0, 0.0], [1.0, 0.0], [0.9, 0.1], [5.0, 5.0], [0.4, 0.0]])
+    means = np.array([[0.0, 0.0], [1.0, 0.0], [5.0, 5.0]])
+    got = np.asarray(ex.assign(pts, means))
+    assert got.shape == (5,), f"assign should return one label per point (5,), got {got.shape}"
+    assert got.tolist() == [0, 1, 1, 2, 0], f"assign gave {got.tolist()}, expected [0, 1, 1, 2, 0]"
+    rng = np.random.default_rng(1)
+    P, M = rng.normal(size=(200, 2)), rng.normal(size=(5, 2))
+    ref = np.argmin(((P[:, None] - M[None]) ** 2).sum(-1), axis=1)
+    got = np.asarray(ex.assign(P, M))
+    assert np.array_equal(got, ref), (
+        f"assign: {(got != ref).sum()} of 200 random points not given to their nearest mean"
+    )
+
+
+@pytest.mark.points(2)
+def test_update_means_centroids(ex):
+    pts = np.array([[0.0, 0.0], [2.0, 0.0], [10.0, 10.0], [12.0, 10.0], [11.0, 13.0]])
+    labels = np.array([0, 0, 1, 1, 1])
+    got = ex.update_means(pts, labels, 2, np.random.default_rng(0))
+    check_close(got, [[1.0, 0.0], [11.0, 11.0]], "update_means (eq. 8) on a hand-worked case")
+
+
+@pytest.mark.points(2)
+def test_update_means_empty_cluster_is_reseeded(ex):
+    pts = np.array([[0.0, 0.0], [2.0, 0.0], [10.0, 10.0], [12.0, 10.0]])
+    labels = np.array([0, 0, 2, 2])  # cluster 1 has no points
+    with np.errstate(all="ignore"):
+        got = np.asarray(ex.update_means(pts, labels, 3, np.random.default_rng(0)), dtype=float)
+    assert got.shape == (3, 2), f"update_means with k=3 should return (3, 2), got {got.shape}"
+    assert np.all(np.isfinite(got)), (
+        f"an empty cluster gave NaN means {fmt(got)}: re-seed it from one of the points"
+    )
+    assert any(np.allclose(got[1], p) for p in pts), (
+        f"the empty cluster's new mean {fmt(got[1])} should be one of the points"
+    )
+    check_close(got[[0, 2]], [[1.0, 0.0], [11.0, 10.0]], "the non-empty clusters' means")
+
+
+@pytest.mark.points(3)
+def test_kmeans_matches_scikit_learn(ex):
+    from sklearn.cluster import KMeans
+
+    pts = blobs()
+    ref = KMeans(n_clusters=4, n_init=10, random_state=0).fit(pts).inertia_
+    best = np.inf
+    for seed in range(5):
+        means, labels = ex.kmeans(pts, 4, np.random.default_rng(seed))
+        means = as_array(means, (4, 2), "kmeans means")
+        labels = np.asarray(labels)
+        assert labels.shape == (len(pts),), (
+            f"kmeans labels: shape {labels.shape}, want ({len(pts)},)"
+        )
+        assert np.array_equal(labels, ex.assign(pts, means)), (
+            "kmeans returned labels that are not the assignment of its own means: iterate on"
+        )
+        best = min(best, inertia(pts, means, labels))
+    assert best <= 1.01 * ref, (
+        f"best inertia over 5 seeds {best:.4f} is above scikit-learn's {ref:.4f} by more than 1 % "
+        "(start with k-means++?)"
+    )
+
+
+@pytest.mark.points(1)
+def test_kmeans_is_deterministic_and_finds_objects(ex):
+    rows = laser_like_rows(np.random.default_rng(5))
+    pts = np.array([[r[2], r[3]] for r in rows if r[0] > 0]) / 1000.0
+    m1, l1 = ex.kmeans(pts, 3, np.random.default_rng(42))
+    m2, l2 = ex.kmeans(pts, 3, np.random.default_rng(42))
+    assert np.array_equal(np.asarray(l1), np.asarray(l2)) and np.allclose(m1, m2), (
+        "kmeans with the same seed gave different results: draw randomness only from rng"
+    )
+    sizes = np.sort(np.bincount(np.asarray(l1), minlength=3))
+    assert sizes.tolist() == [25, 25, 25], (
+        f"three objects of 25 laser points each should give clusters of 25, got {sizes.tolist()}"
+    )

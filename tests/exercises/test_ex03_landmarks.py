@@ -1,0 +1,74 @@
+"""Graded: exercise 03, cluster range-bearing and camera–laser matching (hand-worked cases)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from gradelib import check_close
+
+pytestmark = pytest.mark.timeout(10)
+
+
+def pairs_of(got):
+    try:
+        return sorted((int(i), int(j)) for i, j in got)
+    except (TypeError, ValueError):
+        raise AssertionError(
+            f"match_detections should return a list of (i, j), got {got!r}"
+        ) from None
+
+
+@pytest.mark.points(2)
+def test_cluster_range_bearing(ex):
+    cases = [
+        (np.array([[1.0, 1.0], [1.0, -1.0]]), (1.0, 0.0)),
+        (np.array([[0.0, 2.0], [0.2, 2.0], [-0.2, 2.0]]), (2.0, np.pi / 2)),
+        (np.array([[-1.0, -1.0]]), (np.sqrt(2), -3 * np.pi / 4)),
+        (np.array([[0.5, -0.5], [0.7, -0.7], [0.6, -0.6]]), (0.6 * np.sqrt(2), -np.pi / 4)),
+    ]
+    for pts, (r, phi) in cases:
+        got = ex.cluster_range_bearing(pts)
+        check_close(
+            [float(got[0]), float(got[1])], [r, phi], f"cluster_range_bearing({pts.tolist()})"
+        )
+
+
+@pytest.mark.points(1)
+def test_match_simple(ex):
+    got = pairs_of(ex.match_detections([0.5, -0.3], [-0.32, 0.0, 0.52]))
+    assert got == [(0, 2), (1, 0)], f"match_detections gave {got}, expected [(0, 2), (1, 0)]"
+    assert pairs_of(ex.match_detections([], [0.1])) == [], "no camera detections: expected []"
+    assert pairs_of(ex.match_detections([0.1], [])) == [], "no laser clusters: expected []"
+
+
+@pytest.mark.points(1)
+def test_match_respects_max_diff(ex):
+    got = pairs_of(ex.match_detections([0.0, 1.0], [0.15, 1.05]))
+    assert got == [(1, 1)], f"0.15 rad apart is beyond max_diff=0.1: expected [(1, 1)], got {got}"
+    got = pairs_of(ex.match_detections([0.0], [0.15], max_diff=0.2))
+    assert got == [(0, 0)], f"with max_diff=0.2 the pair (0, 0) should match, got {got}"
+
+
+@pytest.mark.points(2)
+def test_match_is_one_to_one_nearest_first(ex):
+    # Camera 1 is nearer to the only cluster than camera 0 is: it wins the cluster.
+    got = pairs_of(ex.match_detections([0.0, 0.05], [0.04]))
+    assert got == [(1, 0)], f"the nearest pair (1, 0) should win the cluster, got {got}"
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        cam, clu = rng.uniform(-1, 1, 4), rng.uniform(-1, 1, 6)
+        got = pairs_of(ex.match_detections(cam, clu, max_diff=0.3))
+        assert len({i for i, _ in got}) == len(got) and len({j for _, j in got}) == len(got), (
+            f"match_detections must pair one to one, got {got}"
+        )
+        assert all(abs(cam[i] - clu[j]) <= 0.3 + 1e-12 for i, j in got), (
+            f"a pair in {got} is farther apart than max_diff"
+        )
+
+
+@pytest.mark.points(1)
+def test_match_wraps_bearings(ex):
+    got = pairs_of(ex.match_detections([3.1], [-3.1]))
+    assert got == [(0, 0)], (
+        f"3.1 and -3.1 rad are only 0.083 rad apart (wrap the difference), got {got}"
+    )

@@ -1,0 +1,79 @@
+"""Graded: exercise 06, the paper's PI law — hand-worked cases and a loop that settles."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.timeout(20)
+
+
+def _step(ex, *args, **kw):
+    out = ex.pi_step(*args, **kw)
+    try:
+        u, s = out
+        return float(u), float(s)
+    except (TypeError, ValueError):
+        raise AssertionError(f"pi_step should return (u, integral), got {out!r}") from None
+
+
+@pytest.mark.points(2)
+def test_pi_branch_hand_worked(ex):
+    u, s = _step(ex, 0.5, 0.0)
+    assert s == pytest.approx(0.5), f"pi_step(0.5, 0.0): integral should be 0.5, got {s}"
+    want = 0.8 * (0.5 + 0.1 / 5.5 * 0.5)
+    assert u == pytest.approx(want), f"pi_step(0.5, 0.0): u should be {want:.6f}, got {u:.6f}"
+    u, s = _step(ex, -0.2, 1.0)
+    want = 0.8 * (-0.2 + 0.1 / 5.5 * 0.8)
+    assert s == pytest.approx(0.8) and u == pytest.approx(want), (
+        f"pi_step(-0.2, 1.0) should give ({want:.6f}, 0.8) (|e| > eps for negative e too), "
+        f"got ({u:.6f}, {s:.6f})"
+    )
+
+
+@pytest.mark.points(2)
+def test_dead_band_gives_u0(ex):
+    u, s = _step(ex, 0.01, 0.5)
+    assert u == pytest.approx(0.1), (
+        f"pi_step(0.01, 0.5): |e| <= eps = 0.05 should give u = u0 = 0.1, got {u:.6f}"
+    )
+    assert s == pytest.approx(0.51), f"pi_step(0.01, 0.5): the sum still grows to 0.51, got {s}"
+    u, _ = _step(ex, -0.04, 0.0)
+    assert u == pytest.approx(0.1), f"pi_step(-0.04, 0.0): |e| <= eps, u should be 0.1, got {u}"
+
+
+@pytest.mark.points(1)
+def test_parameters_are_used(ex):
+    u, s = _step(ex, 0.3, 2.0, kp=1.5, Ti=2.0, T=0.5, eps=0.2, u0=0.0)
+    want = 1.5 * (0.3 + 0.5 / 2.0 * 2.3)
+    assert u == pytest.approx(want) and s == pytest.approx(2.3), (
+        f"pi_step(0.3, 2.0, kp=1.5, Ti=2.0, T=0.5, eps=0.2, u0=0.0) should give ({want}, 2.3), "
+        f"got ({u}, {s})"
+    )
+    u, _ = _step(ex, 0.1, 0.0, eps=0.2, u0=-0.3)
+    assert u == pytest.approx(-0.3), (
+        f"with eps=0.2 the error 0.1 is in the dead band: u = u0 = -0.3, got {u}"
+    )
+
+
+def run_loop(ex, steps=600, T=0.1, drift=0.1, e0=1.0):
+    """Integrator plant with a constant drift that u0 cancels: y' = u - drift; e = r - y."""
+    r, y, s = e0, 0.0, 0.0
+    errs = []
+    for _ in range(steps):
+        e = r - y
+        u, s = _step(ex, e, s, T=T)
+        y += T * (u - drift)
+        errs.append(e)
+    return np.array(errs)
+
+
+@pytest.mark.points(2)
+def test_loop_settles_on_a_first_order_plant(ex):
+    errs = run_loop(ex)
+    last = np.abs(errs[-100:])
+    assert np.all(last <= 0.06), (
+        f"the PI loop does not settle: |e| over the last 10 s reaches {last.max():.3f} "
+        "(want within the threshold, about 0.05)"
+    )
+    assert np.abs(errs).max() <= 1.0 + 1e-9 and np.all(np.isfinite(errs)), "the loop diverges"
