@@ -256,6 +256,7 @@ def run(log: MRCLAMLog, mode: str = "slam", settings: RunSettings | None = None)
     m_stop = np.searchsorted(meas[:, 0], ev_t, side="right")
     gate_threshold(s.slam.gate_prob, 2)  # warm the χ² cache (scipy import) outside the timing
     gate_threshold(s.slam.confirm_gate_prob, 2)
+    gate_threshold(s.slam.gate_prob, 1)
 
     t_start = time.perf_counter()
     # per-interval noise of (v, w): density/dt (a random walk in the increment) + a part
@@ -266,7 +267,8 @@ def run(log: MRCLAMLog, mode: str = "slam", settings: RunSettings | None = None)
     Mk[:, 0, 0] = moving * (s.sigma_v**2 * inv_dt + (s.sigma_v_rel * v) ** 2)
     Mk[:, 1, 1] = moving * (s.sigma_w**2 * inv_dt + (s.sigma_w_rel * w) ** 2)
     pre = ArcPreintegrator(v, w, dt, Mk)
-    f = EKFSLAM(pose0, np.eye(3) * 1e-6, s.slam, known_landmarks=known)
+    slam_settings = replace(s.slam, add_landmarks=False) if mode == "loc" else s.slam
+    f = EKFSLAM(pose0, np.eye(3) * 1e-6, slam_settings, known_landmarks=known)
     b_var = s.sigma_b**2
     ev_pose = np.empty((ev_t.size + 1, 3))
     ev_pose[0] = pose0
@@ -304,6 +306,7 @@ def run(log: MRCLAMLog, mode: str = "slam", settings: RunSettings | None = None)
         "updates": f.updates,
         "rejected": f.rejected,
         "initialised": f.initialised,
+        "bearing_only": f.bearing_only,
         "n_measurements": int(meas.shape[0]),
         "ignored_robots": log.ignored_robots,
         "ignored_unknown": log.ignored_unknown,

@@ -622,12 +622,20 @@ class SLAMSettings:
         With 2, a single outlier range (MRCLAM: 0.5–3.6 % of rows) cannot seed a wrong landmark:
         it is replaced by the next sighting and counted in ``rejected``.
     confirm_gate_prob : χ² gate on the distance between two tentative positions.
+    bearing_fallback : when ``[r, φ]`` fails the gate but the bearing alone passes the 1-dof
+        gate of the same probability, update with the bearing only (counted in
+        ``bearing_only``): real range outliers (a partly hidden or misread marker) are far more
+        common than bearing outliers, and the bearing still carries information.
+    add_landmarks : add new landmark ids to the state (SLAM); False rejects and counts them
+        (localisation on a fixed map).
     joseph : Joseph-form covariance correction.
     """
 
     gate_prob: float = 0.999
     confirm_sightings: int = 2
     confirm_gate_prob: float = 0.999
+    bearing_fallback: bool = True
+    add_landmarks: bool = True
     joseph: bool = False
 
     def __post_init__(self) -> None:
@@ -688,10 +696,12 @@ class EKFSLAM:
         self._tentative: dict[int, list[tuple[Array, Array]]] = {}
         self._gate = gate_threshold(settings.gate_prob, 2)
         self._confirm_gate = gate_threshold(settings.confirm_gate_prob, 2)
+        self._gate1 = gate_threshold(settings.gate_prob, 1)
         self._next_unknown = 10000
         self.updates = 0
         self.rejected = 0
         self.initialised = 0
+        self.bearing_only = 0
         self.nis: list[float] = []
 
     # -- read-only views
@@ -786,9 +796,13 @@ class EKFSLAM:
             return self._new_landmark(lid, zz, R)
         S = 0.5 * (S + S.T)
         d2 = float(nu @ np.linalg.solve(S, nu))
+        rows = slice(0, 2)
         if not d2 <= self._gate:
-            self.rejected += 1
-            return "rejected"
+            if not (self.settings.bearing_fallback and nu[1] ** 2 <= self._gate1 * S[1, 1]):
+                self.rejected += 1
+                return "rejected"
+            rows = slice(1, 2)  # the range is the outlier: keep the bearing
+            self.bearing_only += 1
         H = R_ = None
         if self.settings.joseph:
             R_ = R
@@ -798,12 +812,19 @@ class EKFSLAM:
                 R_ = Rt
             else:
                 H = observe(x, self.id_to_index[lid])[1]
-        self._x, self._P, nis = _correct(x, P, nu, S, PHt, self.settings.joseph, H, R_)
+            H, R_ = H[rows], R_[rows, rows]
+        self._x, self._P, nis = _correct(
+            x, P, nu[rows], S[rows, rows], PHt[:, rows], self.settings.joseph, H, R_
+        )
         self.updates += 1
-        self.nis.append(nis)
+        if rows.start == 0:
+            self.nis.append(nis)
         return "updated"
 
     def _new_landmark(self, lid: int, z: Array, R: Array) -> str:
+        if not self.settings.add_landmarks:
+            self.rejected += 1
+            return "rejected"
         if self.settings.confirm_sightings <= 1:
             self._add(lid, z, R)
             return "initialised"
