@@ -1,0 +1,241 @@
+"""Laser scans: NAOqi ``Device/Laser/Value`` rows → points in R → candidate objects.
+
+The URG-04LX on the NAO's head reports a scan as rows ``[length_mm:int, angle_rad:float,
+x_mm:int, y_mm:int]``; rows that passed ALLaser's range and angle filters are packed at the front
+and the rest are ``[0, 0, 0, 0]`` padding (DESIGN.md §4). This module turns them into a
+:class:`Scan` (metres, radians, robot frame R), filters it, and cuts it into candidate objects at
+range jumps (:func:`breakpoints`, :func:`segment`). Pure numpy; no files, no sockets.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "Scan",
+    "SegmentConfig",
+    "rows_to_scan",
+    "scan_from_ranges",
+    "filter_range",
+    "filter_angle",
+    "breakpoint_threshold",
+    "breakpoints",
+    "segment",
+    "segment_extent",
+]
+
+Array = NDArray[np.float64]
+
+#: URG-04LX angular step, 2π/1024 rad (DESIGN.md §4).
+URG_STEP = 2.0 * np.pi / 1024.0
+
+
+@dataclass(frozen=True)
+class Scan:
+    """One laser scan in the robot frame R, beams sorted by angle.
+
+    Attributes
+    ----------
+    points : (N, 2) beam end points in R [m] (x forward, y left)
+    ranges : (N,) beam lengths [m]
+    angles : (N,) beam angles from R's x-axis [rad], increasing
+    n_dropped : number of rows dropped as invalid (NaN/inf, non-positive length);
+        the ``[0, 0, 0, 0]`` padding is not counted.
+    """
+
+    points: Array
+    ranges: Array
+    angles: Array
+    n_dropped: int = 0
+
+    def __len__(self) -> int:
+        return int(self.ranges.shape[0])
+
+    def subset(self, mask: NDArray[np.bool_]) -> Scan:
+        """The scan restricted to the beams where ``mask`` (N,) is true."""
+        return Scan(self.points[mask], self.ranges[mask], self.angles[mask], self.n_dropped)
+
+
+def _from_polar(ranges: Array, angles: Array, n_dropped: int) -> Scan:
+    order = np.argsort(angles, kind="stable")
+    r, a = ranges[order], angles[order]
+    pts = np.stack([r * np.cos(a), r * np.sin(a)], axis=-1)
+    return Scan(pts, r, a, n_dropped)
+
+
+def rows_to_scan(rows: ArrayLike) -> Scan:
+    """NAOqi laser rows → :class:`Scan` in R (millimetres → metres).
+
+    Parameters
+    ----------
+    rows : (M, 4) ``[length_mm, angle_rad, x_mm, y_mm]`` as ``ALMemory.getData
+        ("Device/Laser/Value")`` returns them (a nested list or an array). ``M`` may be 0.
+
+    Returns
+    -------
+    Scan
+        The valid beams. Ranges and angles come from ``length_mm`` and ``angle_rad`` (the
+        ``x_mm``/``y_mm`` columns are rounded to whole millimetres, so they are not used).
+        Padding rows (``length_mm == 0``) are skipped; rows with NaN/inf or a negative length
+        are dropped and counted in ``n_dropped``. An all-padding scan gives an empty Scan (a
+        clear "nothing in range", not an error).
+
+    Raises
+    ------
+    ValueError
+        If ``rows`` is not an (M, 4) table of numbers.
+
+    Examples
+    --------
+    >>> s = rows_to_scan([[1000, 0.0, 1000, 0], [0, 0, 0, 0]])
+    >>> s.points.tolist(), len(s)
+    ([[1.0, 0.0]], 1)
+    """
+    try:
+        arr = np.asarray(rows, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"laser rows: expected an (M, 4) table of numbers ({exc})") from None
+    if arr.size == 0:
+        return _from_polar(np.zeros(0), np.zeros(0), 0)
+    if arr.ndim != 2 or arr.shape[1] != 4:
+        raise ValueError(
+            f"laser rows: expected shape (M, 4) [length_mm, angle_rad, x_mm, y_mm], got {arr.shape}"
+        )
+    length, angle = arr[:, 0], arr[:, 1]
+    finite = np.isfinite(length) & np.isfinite(angle)
+    # Padding rows are exactly [0, 0, 0, 0]; a NaN row is never padding.
+    padding = finite & (length == 0.0)
+    valid = finite & (length > 0.0)
+    n_dropped = int(arr.shape[0] - padding.sum() - valid.sum())
+    return _from_polar(length[valid] * 1e-3, angle[valid], n_dropped)
+
+
+def scan_from_ranges(
+    ranges: ArrayLike, angles: ArrayLike, *, max_range: float = np.inf, min_range: float = 0.0
+) -> Scan:
+    """A :class:`Scan` from plain range/angle arrays (e.g. a CARMEN ``FLASER`` line).
+
+    Parameters
+    ----------
+    ranges : (N,) beam lengths [m]; NaN/inf, ``<= min_range`` or ``> max_range`` (no return,
+        e.g. the Intel log's 80+ m readings) are dropped and counted in ``n_dropped``.
+    angles : (N,) beam angles in R [rad]
+    """
+    r = np.asarray(ranges, dtype=float)
+    a = np.asarray(angles, dtype=float)
+    if r.shape != a.shape or r.ndim != 1:
+        raise ValueError(f"ranges {r.shape} and angles {a.shape} must be equal 1-D shapes")
+    ok = np.isfinite(r) & np.isfinite(a) & (r > min_range) & (r <= max_range)
+    return _from_polar(r[ok], a[ok], int((~ok).sum()))
+
+
+def filter_range(scan: Scan, min_m: float = 0.02, max_m: float = 1.5) -> Scan:
+    """Keep beams with ``min_m <= range <= max_m`` [m] (paper Table 3: 0.02–1.5 m)."""
+    if min_m > max_m:
+        raise ValueError(f"filter_range: min_m={min_m} > max_m={max_m}")
+    return scan.subset((scan.ranges >= min_m) & (scan.ranges <= max_m))
+
+
+def filter_angle(scan: Scan, min_rad: float = -np.pi / 2, max_rad: float = np.pi / 2) -> Scan:
+    """Keep beams with ``min_rad <= angle <= max_rad`` (paper Table 3: −90°…90°)."""
+    if min_rad > max_rad:
+        raise ValueError(f"filter_angle: min_rad={min_rad} > max_rad={max_rad}")
+    return scan.subset((scan.angles >= min_rad) & (scan.angles <= max_rad))
+
+
+@dataclass(frozen=True)
+class SegmentConfig:
+    """Settings of the breakpoint detector and of candidate objects.
+
+    Attributes
+    ----------
+    incidence_deg : λ of Borges & Aldon's detector [deg]: the shallowest angle between a beam
+        and a surface that still counts as the *same* surface (10° is their value).
+    sigma_r : range noise σ_r [m] (URG-04LX: ±10 mm below 1 m); 3σ_r is added to the threshold.
+    max_gap_steps : consecutive valid beams further apart than this many angular steps (beams
+        with no return between them) also break a segment.
+    min_points : segments with fewer points are dropped as noise (spurious returns).
+    """
+
+    incidence_deg: float = 10.0
+    sigma_r: float = 0.01
+    max_gap_steps: float = 2.5
+    min_points: int = 3
+
+
+def breakpoint_threshold(r_prev: ArrayLike, dphi: ArrayLike, cfg: SegmentConfig) -> Array:
+    """Adaptive breakpoint distance of Borges & Aldon (2004), ``D_max`` [m].
+
+    ``D_max = r_{n-1} · sin(Δφ) / sin(λ − Δφ) + 3 σ_r``.
+
+    Why adaptive: consecutive points on one surface get further apart with range (≈ r Δφ) and
+    with grazing incidence, so a fixed threshold either splits far objects or merges near ones.
+    ``D_max`` is the largest gap two points on the same line could have when the beam meets it
+    at the incidence angle λ, plus range noise — the detector of Lee (2001) with a fixed threshold
+    made range-aware. It needs no tuning per range: λ = 10°, σ_r from the sensor sheet.
+
+    Parameters
+    ----------
+    r_prev : (N,) range of the earlier point of each pair [m]
+    dphi : (N,) angle between the two beams [rad] (> 0)
+    """
+    lam = np.deg2rad(cfg.incidence_deg)
+    d = np.asarray(dphi, dtype=float)
+    # Cap Δφ below λ so the denominator stays positive (wide gaps are caught by max_gap_steps).
+    d = np.minimum(d, 0.5 * lam)
+    return np.asarray(r_prev, dtype=float) * np.sin(d) / np.sin(lam - d) + 3.0 * cfg.sigma_r
+
+
+def breakpoints(scan: Scan, cfg: SegmentConfig | None = None) -> NDArray[np.bool_]:
+    """Where a scan breaks between consecutive beams.
+
+    Returns
+    -------
+    (max(N-1, 0),) bool: ``True`` at ``i`` when beams ``i`` and ``i+1`` belong to different
+    objects: their end points are further apart than :func:`breakpoint_threshold`, or beams
+    without return lie between them (angle gap > ``max_gap_steps`` nominal steps).
+    """
+    cfg = cfg or SegmentConfig()
+    n = len(scan)
+    if n < 2:
+        return np.zeros(0, dtype=bool)
+    dphi = np.diff(scan.angles)
+    step = float(np.median(dphi)) if n > 2 else float(dphi[0])
+    step = step if step > 0 else URG_STEP
+    gap = np.hypot(*np.diff(scan.points, axis=0).T)
+    thr = breakpoint_threshold(scan.ranges[:-1], dphi, cfg)
+    return (gap > thr) | (dphi > cfg.max_gap_steps * step)
+
+
+def segment(scan: Scan, cfg: SegmentConfig | None = None) -> list[NDArray[np.int64]]:
+    """Cut a scan into candidate objects at breakpoints.
+
+    Returns
+    -------
+    list of (n_i,) int arrays: indices into ``scan`` of each segment with at least
+    ``cfg.min_points`` points, in order of increasing angle (right to left). Empty for an empty
+    scan or when nothing is large enough.
+    """
+    cfg = cfg or SegmentConfig()
+    n = len(scan)
+    if n == 0:
+        return []
+    cuts = np.flatnonzero(breakpoints(scan, cfg)) + 1
+    starts = np.concatenate([[0], cuts])
+    ends = np.concatenate([cuts, [n]])
+    return [np.arange(s, e) for s, e in zip(starts, ends, strict=True) if e - s >= cfg.min_points]
+
+
+def segment_extent(points: ArrayLike) -> float:
+    """Largest distance between the first, last and middle points of a segment [m].
+
+    A cheap size measure (a segment is ordered by angle): walls come out long, landmarks short.
+    """
+    p = np.asarray(points, dtype=float)
+    if p.shape[0] < 2:
+        return 0.0
+    a, b, c = p[0], p[-1], p[p.shape[0] // 2]
+    return float(max(np.hypot(*(a - b)), np.hypot(*(a - c)), np.hypot(*(b - c))))

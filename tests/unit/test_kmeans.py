@@ -1,0 +1,152 @@
+"""k-means (paper eqs. 7–8): hand-worked steps, scikit-learn parity, edge cases."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+
+from nao_teach.perception import KMeans
+from nao_teach.perception.kmeans import (
+    EmptyClusterWarning,
+    assign_to_nearest_mean,
+    choose_k,
+    silhouette_score,
+    update_means,
+)
+
+pytestmark = pytest.mark.timeout(60)
+
+
+def laser_like(rng: np.random.Generator, centres, radius=0.06, n=30, noise=0.005):
+    """Points on the visible arcs of round objects seen from the origin, plus range noise."""
+    pts = []
+    for c in centres:
+        c = np.asarray(c, float)
+        phi = np.arctan2(-c[1], -c[0]) + np.linspace(-1.2, 1.2, n)
+        arc = c + radius * np.c_[np.cos(phi), np.sin(phi)]
+        pts.append(arc + rng.normal(0, noise, arc.shape))
+    return np.vstack(pts)
+
+
+def test_eq7_assignment_hand_worked():
+    X = np.array([[0.0, 0.0], [0.4, 0.0], [0.6, 0.0], [1.0, 1.0], [0.5, 0.0]])
+    m = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])
+    # distances to m0, m1, m2: p0 -> 0; p1 0.4 vs 0.6; p2 0.6 vs 0.4; p3 on m2; p4 tie 0.5/0.5
+    assert assign_to_nearest_mean(X, m).tolist() == [0, 0, 1, 2, 0]
+
+
+def test_eq8_update_hand_worked():
+    X = np.array([[0.0, 0.0], [2.0, 0.0], [1.0, 3.0], [5.0, 5.0], [7.0, 5.0]])
+    means, counts = update_means(X, [0, 0, 0, 1, 1], 3)
+    np.testing.assert_allclose(means[0], [1.0, 1.0])
+    np.testing.assert_allclose(means[1], [6.0, 5.0])
+    assert np.all(np.isnan(means[2])) and counts.tolist() == [3, 2, 0]
+
+
+def test_one_lloyd_round_by_hand():
+    X = np.array([[0.0, 0.0], [1.0, 0.0], [4.0, 0.0], [5.0, 0.0]])
+    km = KMeans(2, init=np.array([[0.0, 0.0], [1.0, 0.0]]), n_init=1).fit(X)
+    # round 1: S0={0}, S1={1,4,5} -> m=(0, 3.33); round 2: S0={0,1}, S1={4,5} -> (0.5, 4.5)
+    np.testing.assert_allclose(np.sort(km.cluster_centers_[:, 0]), [0.5, 4.5])
+    assert km.inertia_ == pytest.approx(4 * 0.25)
+    assert km.labels_.tolist() == [0, 0, 1, 1]
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+@pytest.mark.parametrize("k", [2, 3, 4, 5])
+def test_inertia_matches_sklearn(seed, k):
+    sklearn = pytest.importorskip("sklearn.cluster")
+    rng = np.random.default_rng(seed)
+    centres = rng.uniform([0.3, -1.0], [1.5, 1.0], size=(4, 2))
+    wall = np.c_[np.full(60, 1.8), np.linspace(-1, 1, 60)] + rng.normal(0, 0.005, (60, 2))
+    X = np.vstack([laser_like(rng, centres), wall])
+    ours = KMeans(k, n_init=10, random_state=seed).fit(X)
+    ref = sklearn.KMeans(k, n_init=10, random_state=seed).fit(X)
+    assert ours.inertia_ <= ref.inertia_ * 1.01
+    assert ref.inertia_ <= ours.inertia_ * 1.01
+
+
+def test_sklearn_api_and_determinism():
+    rng = np.random.default_rng(3)
+    X = laser_like(rng, [(1.0, 0.3), (0.8, -0.4), (1.3, 0.0)])
+    a = KMeans(3, random_state=7)
+    assert a.fit(X) is a
+    b = KMeans(3, random_state=7).fit(X)
+    np.testing.assert_array_equal(a.cluster_centers_, b.cluster_centers_)
+    np.testing.assert_array_equal(a.labels_, b.labels_)
+    assert a.inertia_ == b.inertia_ and a.n_iter_ >= 1
+    np.testing.assert_array_equal(a.predict(X), a.labels_)
+    np.testing.assert_array_equal(KMeans(3, random_state=7).fit_predict(X), a.labels_)
+    # the labels are the nearest means (eq. 7) and the means the centroids (eq. 8)
+    means, _ = update_means(X, a.labels_, 3)
+    np.testing.assert_allclose(means, a.cluster_centers_, atol=2e-3)
+
+
+def test_generator_random_state():
+    X = laser_like(np.random.default_rng(0), [(1.0, 0.3), (0.8, -0.4)])
+    a = KMeans(2, random_state=np.random.default_rng(5)).fit(X)
+    b = KMeans(2, random_state=np.random.default_rng(5)).fit(X)
+    np.testing.assert_array_equal(a.cluster_centers_, b.cluster_centers_)
+
+
+def test_empty_cluster_reseeded_with_warning():
+    X = np.array([[0.0, 0.0], [0.1, 0.0], [3.0, 0.0], [3.1, 0.0], [6.0, 0.0]])
+    init = np.array([[0.0, 0.0], [100.0, 100.0], [3.0, 0.0]])  # mean 1 wins no point
+    with pytest.warns(EmptyClusterWarning, match="cluster 1 became empty"):
+        km = KMeans(3, init=init, n_init=1).fit(X)
+    assert np.all(np.isfinite(km.cluster_centers_))
+    assert sorted(np.bincount(km.labels_, minlength=3).tolist()) == [1, 2, 2]
+    assert km.inertia_ == pytest.approx(2 * 2 * 0.05**2)
+
+
+def test_too_many_clusters():
+    X = np.array([[0.0, 0.0], [0.0, 0.0], [1.0, 1.0]])
+    with pytest.raises(ValueError, match="more than the 2 distinct points"):
+        KMeans(3, random_state=0).fit(X)
+    with pytest.raises(ValueError, match="distinct points"):
+        KMeans(4, random_state=0).fit(X)
+
+
+@pytest.mark.parametrize(
+    "X, match",
+    [
+        (np.zeros((0, 2)), "no points"),
+        (np.array([[0.0, np.nan], [1.0, 1.0]]), r"NaN/inf in rows \[0\]"),
+        (np.zeros(3), "2-D"),
+    ],
+)
+def test_bad_input(X, match):
+    with pytest.raises(ValueError, match=match):
+        KMeans(1).fit(X)
+
+
+def test_single_point_single_cluster():
+    km = KMeans(1, random_state=0).fit([[1.0, 2.0]])
+    np.testing.assert_allclose(km.cluster_centers_, [[1.0, 2.0]])
+    assert km.inertia_ == 0.0
+
+
+def test_no_warning_on_normal_data():
+    X = laser_like(np.random.default_rng(1), [(1.0, 0.3), (0.8, -0.4), (1.3, 0.0)])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        KMeans(3, random_state=0).fit(X)
+
+
+def test_silhouette_matches_sklearn():
+    metrics = pytest.importorskip("sklearn.metrics")
+    rng = np.random.default_rng(2)
+    X = laser_like(rng, [(1.0, 0.3), (0.8, -0.4), (1.3, 0.0)])
+    labels = KMeans(3, random_state=0).fit_predict(X)
+    assert silhouette_score(X, labels) == pytest.approx(metrics.silhouette_score(X, labels))
+
+
+@pytest.mark.parametrize("n_objects", [1, 2, 3, 4, 5])
+def test_choose_k_finds_number_of_objects(n_objects):
+    rng = np.random.default_rng(n_objects)
+    centres = [(1.0, -0.8 + 0.4 * i) for i in range(n_objects)]
+    X = laser_like(rng, centres)
+    assert choose_k(X, random_state=0) == n_objects
+    assert choose_k(X, camera_count=2) == 2  # the camera's count wins

@@ -1,0 +1,137 @@
+"""Laser rows → Scan → segments (DESIGN.md §4 row layout)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from nao_teach.geometry import ray_cast
+from nao_teach.perception.scan import (
+    URG_STEP,
+    SegmentConfig,
+    breakpoint_threshold,
+    breakpoints,
+    filter_angle,
+    filter_range,
+    rows_to_scan,
+    scan_from_ranges,
+    segment,
+    segment_extent,
+)
+
+pytestmark = pytest.mark.timeout(30)
+
+ANGLES = (np.arange(44, 726) - 384) * URG_STEP  # the URG-04LX's 682 beams
+
+
+def naoqi_rows(ranges_m: np.ndarray, angles: np.ndarray) -> list[list]:
+    """Rows as ALLaser packs them: passing rows first, then [0, 0, 0, 0] padding."""
+    rows = []
+    for r, a in zip(ranges_m, angles, strict=True):
+        if np.isfinite(r):
+            mm = int(round(r * 1000))
+            rows.append([mm, float(a), int(round(mm * np.cos(a))), int(round(mm * np.sin(a)))])
+    return rows + [[0, 0.0, 0, 0]] * (len(angles) - len(rows))
+
+
+def room_scan(max_range=1.5):
+    circles = np.array([[1.0, 0.4, 0.06], [1.2, -0.5, 0.06], [0.7, 0.0, 0.12]])
+    r, _ = ray_cast([0.0, 0.0], ANGLES, max_range, None, circles)
+    return naoqi_rows(r, ANGLES), circles
+
+
+def test_rows_to_points_units_and_padding():
+    rows = [[1000, 0.0, 1000, 0], [2000, np.pi / 2, 0, 2000], [0, 0.0, 0, 0], [0, 0.0, 0, 0]]
+    s = rows_to_scan(rows)
+    assert len(s) == 2 and s.n_dropped == 0
+    np.testing.assert_allclose(s.points, [[1.0, 0.0], [0.0, 2.0]], atol=1e-12)
+    np.testing.assert_allclose(s.ranges, [1.0, 2.0])
+    np.testing.assert_allclose(s.angles, [0.0, np.pi / 2])
+
+
+def test_points_agree_with_xy_columns():
+    rows, _ = room_scan()
+    s = rows_to_scan(rows)
+    xy = np.array([r[2:] for r in rows if r[0] > 0], float) * 1e-3
+    np.testing.assert_allclose(s.points, xy, atol=1e-3)  # x_mm, y_mm are rounded
+
+
+def test_all_zero_scan_is_empty_not_an_error():
+    s = rows_to_scan([[0, 0.0, 0, 0]] * 682)
+    assert len(s) == 0 and s.points.shape == (0, 2)
+    assert segment(s) == []
+    assert rows_to_scan([]).points.shape == (0, 2)
+
+
+def test_one_point_scan():
+    s = rows_to_scan([[800, 0.1, 796, 80]] + [[0, 0.0, 0, 0]] * 681)
+    assert len(s) == 1
+    assert segment(s) == []  # below min_points: no object
+    assert len(segment(s, SegmentConfig(min_points=1))) == 1
+
+
+def test_nan_rows_are_dropped_and_counted():
+    rows = [[1000, 0.0, 1000, 0], [np.nan, 0.1, 0, 0], [900, np.nan, 0, 0], [-5, 0.2, 0, 0]]
+    s = rows_to_scan(rows)
+    assert len(s) == 1 and s.n_dropped == 3
+    assert np.all(np.isfinite(s.points))
+
+
+@pytest.mark.parametrize("bad", [[[1, 2, 3]], [["a", 0, 0, 0]], np.zeros((2, 2, 4))])
+def test_bad_rows_raise(bad):
+    with pytest.raises(ValueError, match="laser rows"):
+        rows_to_scan(bad)
+
+
+def test_filters():
+    rows, _ = room_scan(max_range=5.0)
+    s = rows_to_scan(rows)
+    f = filter_range(s, 0.02, 1.0)
+    assert np.all(f.ranges <= 1.0) and len(f) < len(s)
+    g = filter_angle(s, -0.3, 0.3)
+    assert np.all(np.abs(g.angles) <= 0.3) and len(g) < len(s)
+    with pytest.raises(ValueError, match="min_m"):
+        filter_range(s, 2.0, 1.0)
+
+
+def test_segmentation_finds_the_three_objects():
+    rows, circles = room_scan()
+    s = rows_to_scan(rows)
+    segs = segment(s)
+    assert len(segs) == 3
+    centres = sorted(float(np.arctan2(*s.points[i].mean(axis=0)[::-1])) for i in segs)
+    expected = sorted(np.arctan2(circles[:, 1], circles[:, 0]))
+    np.testing.assert_allclose(centres, expected, atol=0.02)
+    assert all(segment_extent(s.points[i]) < 0.25 for i in segs)
+
+
+def test_threshold_grows_with_range():
+    cfg = SegmentConfig()
+    t = breakpoint_threshold(np.array([0.5, 1.0, 4.0]), np.full(3, URG_STEP), cfg)
+    assert np.all(np.diff(t) > 0)
+    # Borges & Aldon: r sin(dphi)/sin(lambda - dphi) + 3 sigma, by hand at r = 1 m
+    lam = np.deg2rad(10)
+    assert t[1] == pytest.approx(np.sin(URG_STEP) / np.sin(lam - URG_STEP) + 0.03)
+
+
+def test_a_wall_at_grazing_incidence_is_not_split_but_a_gap_is():
+    # A straight wall x = 1 seen from -60 to 60 degrees: one segment.
+    a = ANGLES[np.abs(ANGLES) < np.deg2rad(60)]
+    r = 1.0 / np.cos(a)
+    s = scan_from_ranges(r, a)
+    assert not breakpoints(s).any()
+    # Two objects 0.2 m apart in range at the same bearing neighbourhood: split.
+    r2 = np.where(a > 0, r + 0.2, r)
+    assert breakpoints(scan_from_ranges(r2, a)).sum() == 1
+    # A hole of missing returns breaks the wall too.
+    keep = (a < -0.1) | (a > 0.1)
+    assert len(segment(scan_from_ranges(r[keep], a[keep]))) == 2
+
+
+def test_scan_from_ranges_drops_no_returns():
+    s = scan_from_ranges(
+        np.array([1.0, 81.9, np.nan, 2.0]), np.array([0.0, 0.1, 0.2, 0.3]), max_range=80.0
+    )
+    assert len(s) == 2 and s.n_dropped == 2
+    with pytest.raises(ValueError, match="equal 1-D shapes"):
+        scan_from_ranges(np.ones(3), np.ones(2))
