@@ -69,7 +69,7 @@ ROBOT_MASS = 5.4
 #: Default landmark colours, indexed by ``id % len``: saturated, far apart in hue (RGB 0–255).
 LANDMARK_PALETTE: tuple[tuple[int, int, int], ...] = (
     (230, 25, 75),  # red
-    (60, 180, 75),  # green
+    (40, 190, 60),  # green
     (0, 90, 230),  # blue
     (255, 200, 0),  # yellow
     (145, 30, 200),  # purple

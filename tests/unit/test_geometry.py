@@ -1,0 +1,102 @@
+"""geometry.py: SE(2) helpers and the vectorised ray casters (hand-worked cases, round trips)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from nao_teach import geometry as G
+
+pytestmark = pytest.mark.timeout(30)
+
+
+def test_wrap_angle_range_and_values():
+    a = np.linspace(-20, 20, 2001)
+    w = G.wrap_angle(a)
+    assert np.all(w >= -np.pi) and np.all(w < np.pi)
+    assert np.allclose(np.cos(w), np.cos(a)) and np.allclose(np.sin(w), np.sin(a))
+    assert float(G.wrap_angle(np.pi)) == pytest.approx(-np.pi)
+
+
+def test_compose_hand_worked():
+    # R at (1, 2) facing +y; a step 1 m forward and 1 m left lands at (0, 3), facing -x
+    X = G.compose([1.0, 2.0, np.pi / 2], [1.0, 1.0, np.pi / 2])
+    assert np.allclose(X, [0.0, 3.0, -np.pi])
+
+
+def test_inverse_between_round_trip():
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        A = np.array([*rng.normal(size=2), rng.uniform(-np.pi, np.pi)])
+        B = np.array([*rng.normal(size=2), rng.uniform(-np.pi, np.pi)])
+        assert np.allclose(G.compose(A, G.inverse(A))[:2], 0.0, atol=1e-12)
+        Z = G.compose(A, G.between(A, B))
+        assert np.allclose(Z[:2], B[:2]) and np.isclose(G.wrap_angle(Z[2] - B[2]), 0.0)
+
+
+def test_frames_and_range_bearing_round_trip():
+    X = np.array([0.5, -1.0, 0.7])
+    p = np.array([[1.0, 2.0], [-3.0, 0.5], [0.0, 0.0]])
+    assert np.allclose(G.transform_points(X, G.to_frame(X, p)), p)
+    z = G.range_bearing(X, p)
+    assert np.allclose(G.from_range_bearing(X, z), p)
+    # hand-worked: from the origin facing +y, a point at (0, 2) is straight ahead at 2 m
+    assert np.allclose(G.range_bearing([0, 0, np.pi / 2], [0.0, 2.0]), [2.0, 0.0])
+
+
+def test_ray_cast_hand_worked_segment_and_circle():
+    segs = np.array([[[2.0, -1.0], [2.0, 1.0]]])  # a wall at x = 2
+    circ = np.array([[0.0, 3.0, 0.5]])  # a circle ahead on +y, surface at y = 2.5
+    r, hit = G.ray_cast([0, 0], [0.0, np.pi / 2, np.pi, np.arctan2(0.5, 2.0)], 10.0, segs, circ)
+    assert r[0] == pytest.approx(2.0) and hit[0] == 0
+    assert r[1] == pytest.approx(2.5) and hit[1] == 1
+    assert np.isinf(r[2]) and hit[2] == -1  # nothing behind
+    assert r[3] == pytest.approx(np.hypot(2.0, 0.5)) and hit[3] == 0  # oblique
+    r, hit = G.ray_cast([0, 0], [0.0], 1.5, segs, circ)  # beyond max_range
+    assert np.isinf(r[0]) and hit[0] == -1
+
+
+def test_ray_cast_inside_circle_and_parallel_miss():
+    circ = np.array([[0.0, 0.0, 0.15]])  # the sensor's own body
+    segs = np.array([[[1.0, 0.0], [3.0, 0.0]]])  # collinear with the ray at angle 0
+    r, hit = G.ray_cast([0, 0], [0.0, 1.0], 10.0, segs, circ)
+    assert np.all(np.isinf(r)) and np.all(hit == -1)
+
+
+def _random_world(rng, n_seg=12, n_circ=6):
+    a = rng.uniform(-4, 4, size=(n_seg, 2))
+    segs = np.stack([a, a + rng.uniform(-2, 2, size=(n_seg, 2))], axis=1)
+    cen = rng.uniform(-4, 4, size=(n_circ, 2))
+    circ = np.column_stack([cen, rng.uniform(0.05, 0.5, n_circ)])
+    return segs, circ
+
+
+def test_ray_hits_min_is_ray_cast_and_fan_agrees():
+    rng = np.random.default_rng(1)
+    ang = np.sort(rng.uniform(-np.pi, np.pi, 500))
+    dx, dy = np.cos(ang), np.sin(ang)
+    for _ in range(30):
+        segs, circ = _random_world(rng)
+        r, hit = G.ray_cast([0, 0], ang, 6.0, segs, circ)
+        T = G.ray_hits([0, 0], ang, segs, circ)
+        tmin = T.min(axis=1)
+        tmin[tmin > 6.0] = np.inf
+        assert np.array_equal(np.isfinite(r), np.isfinite(tmin))
+        assert np.allclose(r[np.isfinite(r)], tmin[np.isfinite(r)])
+        rf, hf = G.ray_cast_fan(ang, dx, dy, 6.0, segs, circ)
+        assert np.array_equal(np.isfinite(rf), np.isfinite(r))
+        ok = np.isfinite(r)
+        assert np.allclose(rf[ok], r[ok], atol=1e-9)
+        assert np.array_equal(hf, hit)
+
+
+def test_fan_segment_behind_across_pi():
+    # a wall behind the sensor, crossing the ±π direction: the fan must split its arc
+    segs = np.array([[[-2.0, 1.0], [-2.0, -1.0]]])
+    ang = np.linspace(-np.pi, np.pi, 721)
+    r, _ = G.ray_cast_fan(ang, np.cos(ang), np.sin(ang), 10.0, segs, None)
+    r2, _ = G.ray_cast([0, 0], ang, 10.0, segs, None)
+    assert np.isfinite(r).sum() > 50
+    assert np.array_equal(np.isfinite(r), np.isfinite(r2))
+    assert np.allclose(r[np.isfinite(r)], r2[np.isfinite(r2)])
+    assert r[0] == pytest.approx(2.0)
