@@ -253,7 +253,8 @@ def test_true_pose_follows_body_velocity():
     assert w.true_pose() == pytest.approx([0.798, 0.0, 0.0], abs=1e-4)
     w.set_body_velocity([0.0, 0.0, 0.5])
     w.step(2 * math.pi)  # half a turn at 0.5 rad/s
-    assert abs(abs(w.true_pose()[2]) - math.pi) < 1e-2
+    # 314 steps of 0.02 s = 6.28 s, less the one-step lag: 0.5 * 6.26 = 3.13 rad
+    assert abs(w.true_pose()[2]) == pytest.approx(3.13, abs=1e-3)
     assert w.collisions == 0 and w.objects_moved() == 0
 
 
