@@ -1,0 +1,255 @@
+"""A cluster of laser points → one object: centre, range, bearing and their covariance in R.
+
+The points of a round object (a landmark post, a bin) lie on the arc the laser sees, the half
+facing the robot, so their centroid is *in front of* the object's centre. With beams evenly
+spread in bearing, a small circle of radius ρ far away is hit evenly across its width, and the
+centroid sits ``ρ·π/4 ≈ 0.79 ρ`` closer to the robot than the centre (:func:`arc_centroid_bias`)
+— 4.7 cm for the paper's 6 cm landmarks, as much as the laser's whole noise budget. The centre is
+therefore fitted: a circle of known radius when it is known (landmarks), else Kåsa's algebraic
+circle fit when the arc supports it, else the centroid (flat faces). Pure numpy.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .scan import URG_STEP
+
+__all__ = [
+    "LaserObject",
+    "ObjectConfig",
+    "arc_centroid_bias",
+    "fit_circle_kasa",
+    "fit_circle_known_radius",
+    "range_bearing_cov",
+    "object_from_points",
+    "objects_from_clusters",
+]
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class LaserObject:
+    """One object seen by the laser, in the robot frame R.
+
+    Attributes
+    ----------
+    center : (2,) estimated centre in R [m]
+    range, bearing : of the centre [m], [rad] (bearing positive left)
+    cov : (2, 2) covariance of ``[range, bearing]`` [m², m·rad, rad²]
+    radius : fitted or known radius [m], None when the centre is the centroid
+    width : angle the points span, seen from the robot [rad] (one beam step added)
+    n_points : number of laser points
+    method : ``"known_radius"``, ``"circle"`` or ``"centroid"``
+    points : (n, 2) the points [m]
+    """
+
+    center: Array
+    range: float
+    bearing: float
+    cov: Array
+    radius: float | None
+    width: float
+    n_points: int
+    method: str
+    points: Array
+
+    @property
+    def z(self) -> Array:
+        """``[range, bearing]`` (2,) — the measurement an EKF update takes."""
+        return np.array([self.range, self.bearing])
+
+
+@dataclass(frozen=True)
+class ObjectConfig:
+    """Settings of object extraction.
+
+    Attributes
+    ----------
+    sigma_r_min : range noise floor [m] (URG-04LX: ±10 mm below 1 m) ...
+    sigma_r_rel : ... and 1 % of the range beyond
+    sigma_phi : bearing noise floor [rad] (one beam step, 2π/1024)
+    min_radius, max_radius : a free circle fit is kept only with a radius in this range [m]
+    min_points_circle : fewest points for a free circle fit
+    max_fit_rms : a fit whose residual rms exceeds this [m] is rejected
+    """
+
+    sigma_r_min: float = 0.01
+    sigma_r_rel: float = 0.01
+    sigma_phi: float = URG_STEP
+    min_radius: float = 0.02
+    max_radius: float = 0.3
+    min_points_circle: int = 6
+    max_fit_rms: float = 0.015
+
+
+def arc_centroid_bias(radius: float, distance: float, n: int = 2001) -> float:
+    """How much closer to the robot the centroid of a circle's laser points is than its centre.
+
+    Beams evenly spaced in bearing from the origin hit a circle of ``radius`` ρ whose centre is
+    at ``distance`` d; the hit points' centroid lies ``bias`` metres nearer along the line of
+    sight. Far away (d ≫ ρ) hits are even across the circle's width and ``bias → ρ π / 4``.
+
+    Returns
+    -------
+    float, bias [m] (> 0).
+    """
+    if not (0 < radius < distance):
+        raise ValueError(f"arc_centroid_bias: need 0 < radius < distance, got {radius}, {distance}")
+    half = np.arcsin(radius / distance)
+    phi = np.linspace(-half, half, n)[1:-1]
+    # beam along (cos φ, sin φ) meets |p − (d, 0)| = ρ first at t = d cos φ − sqrt(ρ² − d² sin² φ)
+    t = distance * np.cos(phi) - np.sqrt(radius**2 - (distance * np.sin(phi)) ** 2)
+    pts = t[:, None] * np.c_[np.cos(phi), np.sin(phi)]
+    return float(distance - pts[:, 0].mean())
+
+
+def fit_circle_kasa(points: ArrayLike) -> tuple[Array, float, float]:
+    """Kåsa's algebraic circle fit (1976): least squares on ``x² + y² = 2ax + 2by + c``.
+
+    Linear, so fast and without a start point; slightly biased toward small radii on short noisy
+    arcs (hence the plausibility checks in :func:`object_from_points`).
+
+    Returns
+    -------
+    center (2,) [m], radius [m], rms geometric residual [m].
+
+    Raises
+    ------
+    ValueError
+        Fewer than 3 points, or points on a line (no circle).
+    """
+    p = np.asarray(points, dtype=float)
+    if p.ndim != 2 or p.shape[0] < 3:
+        raise ValueError(f"fit_circle_kasa: need at least 3 points (n, 2), got {p.shape}")
+    mu = p.mean(axis=0)
+    q = p - mu  # centred: better conditioned
+    A = np.c_[2.0 * q, np.ones(q.shape[0])]
+    b = (q * q).sum(axis=1)
+    sol, _, rank, _ = np.linalg.lstsq(A, b, rcond=None)
+    if rank < 3:
+        raise ValueError("fit_circle_kasa: points are collinear, no circle")
+    c = sol[:2]
+    r2 = sol[2] + c @ c
+    if not np.isfinite(r2) or r2 <= 0:
+        raise ValueError("fit_circle_kasa: degenerate fit")
+    rho = float(np.sqrt(r2))
+    rms = float(np.sqrt(np.mean((np.hypot(*(q - c).T) - rho) ** 2)))
+    return c + mu, rho, rms
+
+
+def fit_circle_known_radius(
+    points: ArrayLike, radius: float, iterations: int = 8
+) -> tuple[Array, float]:
+    """Centre of a circle of known ``radius`` through the points, seen from the origin.
+
+    Gauss–Newton on ``Σ (‖p_i − c‖ − ρ)²`` from the centroid pushed ρ away from the robot (the
+    centre is behind the visible arc).
+
+    Returns
+    -------
+    center (2,) [m], rms residual [m].
+    """
+    p = np.asarray(points, dtype=float)
+    if p.ndim != 2 or p.shape[0] < 1:
+        raise ValueError(f"fit_circle_known_radius: need (n, 2) points, got {p.shape}")
+    if not radius > 0:
+        raise ValueError(f"fit_circle_known_radius: radius must be > 0, got {radius}")
+    m = p.mean(axis=0)
+    c = m + radius * m / max(np.hypot(*m), 1e-9)
+    for _ in range(iterations if p.shape[0] >= 2 else 0):
+        d = p - c
+        dist = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-12)
+        res = dist - radius
+        J = -d / dist[:, None]  # ∂ dist / ∂ c
+        step, *_ = np.linalg.lstsq(J, -res, rcond=None)
+        c = c + step
+        if step @ step < 1e-16:
+            break
+    res = np.hypot(*(p - c).T) - radius
+    return c, float(np.sqrt(np.mean(res**2)))
+
+
+def range_bearing_cov(center: ArrayLike, cov_xy: ArrayLike, cfg: ObjectConfig) -> Array:
+    """Covariance (2, 2) of ``[range, bearing]`` of a centre with Cartesian covariance ``cov_xy``.
+
+    First-order propagation ``J Σ Jᵀ`` with ``J = ∂(r, φ)/∂(x, y)``, plus the sensor's noise
+    floor ``diag(σ_r², σ_φ²)`` — the spread of a few points can be tiny, the laser is not.
+    """
+    x, y = np.asarray(center, dtype=float)
+    r2 = max(x * x + y * y, 1e-12)
+    r = np.sqrt(r2)
+    J = np.array([[x / r, y / r], [-y / r2, x / r2]])
+    sr = max(cfg.sigma_r_min, cfg.sigma_r_rel * r)
+    return J @ np.asarray(cov_xy, dtype=float) @ J.T + np.diag([sr * sr, cfg.sigma_phi**2])
+
+
+def object_from_points(
+    points: ArrayLike, *, radius: float | None = None, cfg: ObjectConfig | None = None
+) -> LaserObject:
+    """One cluster of laser points (n, 2) in R → :class:`LaserObject`.
+
+    Parameters
+    ----------
+    points : (n, 2) [m], n >= 1
+    radius : the object's radius when known [m] (a recognised landmark); else a free circle fit
+        is tried and kept when plausible (radius within the config's range, small residual,
+        centre behind the points), else the centroid is used.
+
+    Notes
+    -----
+    The covariance is the spread of the points about the centre estimate divided by n (the
+    standard error of a mean), propagated to range–bearing, plus the sensor noise floor.
+    """
+    cfg = cfg or ObjectConfig()
+    p = np.asarray(points, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 2 or p.shape[0] == 0:
+        raise ValueError(f"object_from_points: need (n, 2) points with n >= 1, got {p.shape}")
+    if not np.all(np.isfinite(p)):
+        raise ValueError("object_from_points: points contain NaN/inf")
+    n = p.shape[0]
+    centroid = p.mean(axis=0)
+    center, rho, method = centroid, None, "centroid"
+    if radius is not None:
+        center, _ = fit_circle_known_radius(p, radius)
+        rho, method = float(radius), "known_radius"
+    elif n >= cfg.min_points_circle:
+        try:
+            c, r, rms = fit_circle_kasa(p)
+        except ValueError:
+            c = None
+        if (
+            c is not None
+            and cfg.min_radius <= r <= cfg.max_radius
+            and rms <= cfg.max_fit_rms
+            and np.hypot(*c) > np.hypot(*centroid)
+        ):
+            center, rho, method = c, r, "circle"
+    spread = np.cov(p.T) if n >= 2 else np.zeros((2, 2))
+    cov = range_bearing_cov(center, spread / n, cfg)
+    ang = np.arctan2(p[:, 1], p[:, 0])
+    return LaserObject(
+        center=np.asarray(center, dtype=float),
+        range=float(np.hypot(*center)),
+        bearing=float(np.arctan2(center[1], center[0])),
+        cov=cov,
+        radius=rho,
+        width=float(np.ptp(ang) + cfg.sigma_phi),
+        n_points=n,
+        method=method,
+        points=p,
+    )
+
+
+def objects_from_clusters(
+    points: ArrayLike, labels: ArrayLike, n_clusters: int, *, cfg: ObjectConfig | None = None
+) -> list[LaserObject]:
+    """k-means clusters → objects, sorted by bearing (right to left); empty clusters skipped."""
+    p = np.asarray(points, dtype=float)
+    lab = np.asarray(labels)
+    objs = [object_from_points(p[lab == i], cfg=cfg) for i in range(n_clusters) if np.any(lab == i)]
+    return sorted(objs, key=lambda o: o.bearing)
