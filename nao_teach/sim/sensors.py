@@ -257,8 +257,9 @@ def sonar(world: World, rng: np.random.Generator | None = None) -> tuple[float, 
     for cone in (_SONAR_LEFT, _SONAR_RIGHT):
         rc = r[cone]
         # distance from the transducer at (SONAR_X, 0) to each hit point r (cos a, sin a)
-        d2 = rc * rc - 2.0 * SONAR_X * rc * _LASER_DX[cone] + SONAR_X * SONAR_X
-        d = math.sqrt(float(np.min(d2))) if np.isfinite(rc).any() else math.inf
+        # (written so that a miss, r = inf, stays inf instead of inf - inf = nan)
+        d2 = (rc - SONAR_X * _LASER_DX[cone]) ** 2 + (SONAR_X * _LASER_DY[cone]) ** 2
+        d = math.sqrt(float(np.min(d2)))
         if not d <= SONAR_MAX:
             out.append(SONAR_MAX)
             continue

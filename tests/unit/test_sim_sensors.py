@@ -1,0 +1,316 @@
+"""sim/sensors.py: URG-04LX rows vs pymunk, sonar cones, camera detections and images."""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import numpy as np
+import pytest
+
+from nao_teach.sim import sensors as S
+from nao_teach.sim.world import ROBOT_RADIUS, World, load_scenario, scenario_names
+
+pytestmark = pytest.mark.timeout(60)
+
+ROOM = {
+    "name": "box_room",
+    "walls": [
+        [[-1.0, -3.0], [5.0, -3.0]],
+        [[5.0, -3.0], [5.0, 3.0]],
+        [[5.0, 3.0], [-1.0, 3.0]],
+        [[-1.0, 3.0], [-1.0, -3.0]],
+    ],
+    "landmarks": [],
+    "obstacles": [],
+    "robot": {"start": [0.0, 0.0, 0.0]},
+    "goal": [4.5, 2.5, 0.0],
+}
+
+
+def _room(landmarks=(), obstacles=()):
+    d = copy.deepcopy(ROOM)
+    d["landmarks"] = list(landmarks)
+    d["obstacles"] = list(obstacles)
+    return World(d)
+
+
+def _lm(i, x, y, r=0.06, **kw):
+    return {"id": i, "shape": "circle", "center": [x, y], "radius": r, **kw}
+
+
+# -------------------------------------------------------------------------------------- laser
+
+
+def test_laser_angles_urg_layout():
+    a = S.laser_angles()
+    assert a.shape == (682,) == (S.N_BEAMS,)
+    assert a[0] == pytest.approx((44 - 384) * 2 * math.pi / 1024)
+    assert a[-1] == pytest.approx((725 - 384) * 2 * math.pi / 1024)
+    assert np.allclose(np.diff(a), 2 * math.pi / 1024)
+    assert math.degrees(a[-1] - a[0]) == pytest.approx(239.41, abs=0.01)  # 681 steps, ~240°
+
+
+def test_laser_rows_types_units_and_padding():
+    w = World("aisl_lab", seed=0)
+    rows = S.laser_rows(w, S.LaserConfig.paper(), np.random.default_rng(0))
+    assert len(rows) == 682 and all(len(r) == 4 for r in rows)
+    passing = [r for r in rows if r != [0, 0, 0, 0]]
+    n = len(passing)
+    assert 0 < n < 682
+    assert rows[:n] == passing  # packed at the front
+    assert all(r == [0, 0, 0, 0] and all(type(v) is int for v in r) for r in rows[n:])
+    for length, ang, x, y in passing:
+        assert type(length) is int and type(ang) is float and type(x) is int and type(y) is int
+        assert 20 <= length <= 1500 and -math.pi / 2 <= ang <= math.pi / 2
+        # x, y are the point in R in mm (rounded from the same length)
+        assert abs(x - length * math.cos(ang)) <= 0.5 + 1e-9
+        assert abs(y - length * math.sin(ang)) <= 0.5 + 1e-9
+    angles = [r[1] for r in passing]
+    assert angles == sorted(angles)  # step order
+    # mm: the beam straight ahead from (0.3, 0) meets the obstacle at x = 2.0 - 0.12 -> 1580 mm
+    full = S.laser_rows(w)  # default: all beams, 20..5600 mm, no noise
+    ahead = [r for r in full if r != [0, 0, 0, 0] and abs(r[1]) < 1e-9]
+    assert ahead[0][0] == 1580 and ahead[0][2] == 1580 and ahead[0][3] == 0
+
+
+def test_laser_filters_opening_angle_and_detecting_length():
+    w = World("aisl_lab")
+    cfg = S.LaserConfig(min_angle=-0.5, max_angle=0.25, min_length_mm=1000, max_length_mm=2500)
+    rows = [r for r in S.laser_rows(w, cfg) if r != [0, 0, 0, 0]]
+    r_all = S.laser_ranges(w)
+    a = S.laser_angles()
+    mm = np.rint(r_all * 1000)
+    expect = (a >= -0.5) & (a <= 0.25) & (mm >= 1000) & (mm <= 2500)
+    assert len(rows) == int(expect.sum()) > 0
+    assert int(expect.sum()) < int(((a >= -0.5) & (a <= 0.25)).sum())  # the length cut bites
+    assert [r[0] for r in rows] == mm[expect].astype(int).tolist()
+    for bad in (
+        dict(min_angle=-3.0),
+        dict(max_angle=2.5),
+        dict(min_angle=0.5, max_angle=0.1),
+        dict(min_length_mm=10),
+        dict(max_length_mm=6000),
+        dict(min_length_mm=20.5),
+    ):
+        with pytest.raises(ValueError, match="LaserConfig"):
+            S.LaserConfig(**bad)
+
+
+@pytest.mark.parametrize("name", scenario_names())
+def test_laser_matches_pymunk_beam_by_beam(name):
+    """Noise off, every beam within 1 mm of pymunk's segment_query_first, at poses along the way."""
+    sc = load_scenario(name)
+    w = World(sc)
+    rng = np.random.default_rng(7)
+    lo = sc.walls.reshape(-1, 2).min(axis=0) + 0.2
+    hi = sc.walls.reshape(-1, 2).max(axis=0) - 0.2
+    objs = [lm.shape for lm in sc.landmarks] + [ob.shape for ob in sc.obstacles]
+    poses = [sc.start]
+    while len(poses) < 25:
+        p = rng.uniform(lo, hi)
+        if min(s.distance(p) for s in objs) > ROBOT_RADIUS:
+            poses.append(np.array([*p, rng.uniform(-math.pi, math.pi)]))
+    for X in poses:
+        w.set_true_pose(X)
+        ours = S.laser_ranges(w)
+        peer = S.laser_ranges_pymunk(w)
+        assert np.array_equal(np.isfinite(ours), np.isfinite(peer)), X
+        ok = np.isfinite(ours)
+        assert np.max(np.abs(ours[ok] - peer[ok])) < 1e-3, X
+        assert np.all(ours[ok] > ROBOT_RADIUS)  # never its own body
+
+
+def test_laser_sees_pushed_obstacle_where_it_is():
+    w = World("aisl_lab")
+    w.set_body_velocity([0.1, 0, 0])
+    w.step(19.0)
+    w.set_body_velocity([0, 0, 0])
+    w.step(1.0)
+    assert w.objects_moved() == 1
+    ours, peer = S.laser_ranges(w), S.laser_ranges_pymunk(w)
+    ok = np.isfinite(ours)
+    assert np.max(np.abs(ours[ok] - peer[ok])) < 1e-3
+
+
+def test_laser_noise_urg_like():
+    d = copy.deepcopy(ROOM)
+    d["walls"] += [[[-1.0, 0.8], [5.0, 0.8]], [[-1.0, -0.8], [5.0, -0.8]]]  # a 1.6 m corridor
+    w = World(d)  # side walls 0.8 m away, the end wall 5 m ahead
+    truth = S.laser_ranges(w)
+    rng = np.random.default_rng(3)
+    samples = np.array([S.laser_ranges(w, rng) for _ in range(200)])
+    err = samples - truth
+    near = truth < 1.0
+    far = truth > 2.0
+    sd_near = err[:, near].std()
+    rel_far = (err[:, far] / truth[far]).std()
+    assert 0.004 < sd_near < 0.006  # ±10 mm as 2σ
+    assert 0.004 < rel_far < 0.006  # ±1 % as 2σ
+    assert abs(err[:, near].mean()) < 5e-4
+
+
+# -------------------------------------------------------------------------------------- sonar
+
+
+def test_sonar_cones():
+    # nothing within 2.55 m in front: the walls are 5 m ahead and 3 m to the sides
+    w = _room()
+    assert S.sonar(w) == (S.SONAR_MAX, S.SONAR_MAX)
+    # an obstacle 1 m out at +40° is in the left cone (-5°..55°) only
+    a = math.radians(40)
+    w = _room(obstacles=[{"shape": "circle", "center": [math.cos(a), math.sin(a)], "radius": 0.1}])
+    left, right = S.sonar(w)
+    assert right == S.SONAR_MAX
+    d = math.hypot(math.cos(a) - S.SONAR_X, math.sin(a)) - 0.1
+    assert left == pytest.approx(d, abs=2e-3)
+    # mirrored: the right cone
+    w = _room(obstacles=[{"shape": "circle", "center": [math.cos(a), -math.sin(a)], "radius": 0.1}])
+    left, right = S.sonar(w)
+    assert left == S.SONAR_MAX and right == pytest.approx(d, abs=2e-3)
+    # straight ahead both cones (they overlap by ±5°); at 70° neither
+    w = _room(obstacles=[{"shape": "circle", "center": [1.2, 0.0], "radius": 0.1}])
+    assert S.sonar(w) == pytest.approx((1.2 - 0.1 - S.SONAR_X,) * 2, abs=2e-3)
+    b = math.radians(70)
+    w = _room(obstacles=[{"shape": "circle", "center": [math.cos(b), math.sin(b)], "radius": 0.05}])
+    assert S.sonar(w) == (S.SONAR_MAX, S.SONAR_MAX)
+
+
+def test_sonar_too_close_reads_minimum_and_noise():
+    w = _room(obstacles=[{"shape": "circle", "center": [0.35, 0.0], "radius": 0.1}])
+    assert S.sonar(w) == (S.SONAR_MIN, S.SONAR_MIN)
+    w = _room(obstacles=[{"shape": "circle", "center": [1.2, 0.0], "radius": 0.1}])
+    rng = np.random.default_rng(0)
+    vals = np.array([S.sonar(w, rng)[0] for _ in range(300)])
+    assert vals.std() == pytest.approx(S.SONAR_SIGMA, rel=0.2)
+    assert vals.mean() == pytest.approx(1.2 - 0.1 - S.SONAR_X, abs=2e-3)
+
+
+# ------------------------------------------------------------------------------------- camera
+
+
+def test_detection_alpha_size_and_range():
+    w = _room(landmarks=[_lm(5, 1.5, 0.4)])
+    marks = S.landmark_detections(w)
+    assert len(marks) == 1
+    (shape, ids) = marks[0]
+    assert ids == [5] and shape[0] == 0 and shape[5] == 0.0
+    alpha, beta, sx, sy = shape[1:5]
+    assert alpha == pytest.approx(math.atan2(0.4, 1.5))  # positive left
+    d = math.hypot(1.5, 0.4)
+    assert 0.12 / (2 * math.tan(sx / 2)) == pytest.approx(d)  # range from the known size
+    assert sy == sx
+    assert beta == pytest.approx(math.atan2(0.5 - 0.45 / 2, d))  # mid-height below the axis
+    w = _room(landmarks=[_lm(5, 1.5, -0.4)])
+    assert S.landmark_detections(w)[0][0][1] < 0  # right is negative
+
+
+def test_detection_field_of_view_and_range_limit():
+    half = math.radians(60.9) / 2
+    for ang, seen in [(half - 0.08, True), (half + 0.05, False), (-half + 0.08, True)]:
+        w = _room(landmarks=[_lm(1, 2 * math.cos(ang), 2 * math.sin(ang))])
+        assert bool(S.landmark_detections(w)) is seen, ang
+    w = _room(landmarks=[_lm(1, 3.5, 0.0)])  # beyond max_range 3 m
+    assert S.landmark_detections(w) == []
+    w = _room(landmarks=[_lm(1, -1.0 + 0.5, 0.0)])  # behind
+    assert S.landmark_detections(w) == []
+    w = _room(landmarks=[_lm(1, 0.35, 0.0)])  # so close its middle is below the image
+    assert S.landmark_detections(w) == []
+
+
+def test_detection_occlusion_and_obstacles_never_marks():
+    lm = _lm(2, 2.0, 0.0)
+    w = _room(landmarks=[lm])
+    assert len(S.landmark_detections(w)) == 1
+    w = _room(landmarks=[lm], obstacles=[{"shape": "circle", "center": [1.0, 0.0], "radius": 0.1}])
+    assert S.landmark_detections(w) == []  # hidden behind the obstacle
+    w = _room(landmarks=[lm], obstacles=[{"shape": "circle", "center": [1.0, 0.3], "radius": 0.1}])
+    assert len(S.landmark_detections(w)) == 1  # the obstacle is beside the line of sight
+    w = _room(obstacles=[{"shape": "circle", "center": [1.5, 0.0], "radius": 0.1}])
+    assert S.landmark_detections(w) == []
+    w = _room(landmarks=[_lm(1, 2.0, 0.3), _lm(3, 1.0, -0.2)])
+    assert [m[1][0] for m in S.landmark_detections(w)] == [3, 1]  # nearest first
+
+
+def test_landmark_detected_value_layout():
+    w = World("aisl_lab")
+    v = S.landmark_detected_value(w, S.CameraModel(), 12.345678, None)
+    assert isinstance(v, list) and len(v) == 5
+    assert v[0] == [12, 345678]
+    assert {m[1][0] for m in v[1]} == {1, 2}
+    assert v[2] == [0.0, 0.0, 0.5, 0.0, 0.0, 0.0]
+    assert v[3][:2] == pytest.approx([0.3, 0.0]) and len(v[3]) == 6
+    assert v[4] == "CameraTop"
+    v = S.landmark_detected_value(w, X_WR=[1.0, 2.0, 0.5])
+    assert v[3] == [1.0, 2.0, 0.5, 0.0, 0.0, 0.5]
+    w.set_true_pose([0.3, 0.0, math.pi])  # facing the wall behind
+    assert S.landmark_detected_value(w) == []
+
+
+def test_detection_noise_and_determinism():
+    w = World("aisl_lab")
+    a = S.landmark_detections(w, None, np.random.default_rng(1))
+    b = S.landmark_detections(w, None, np.random.default_rng(1))
+    c = S.landmark_detections(w)
+    assert a == b and a != c
+    assert a[0][0][1] == pytest.approx(c[0][0][1], abs=0.03)
+
+
+# ------------------------------------------------------------------------------------- images
+
+
+@pytest.mark.parametrize("size", [(160, 120), (320, 240)])
+def test_render_shape_and_landmark_pixels(size):
+    W, H = size
+    w = World("aisl_lab")
+    img = S.render_image(w, S.CameraModel(), W, H)
+    assert img.shape == (H, W, 3) and img.dtype == np.uint8
+    sc = w.scenario
+    X = w.true_pose()
+    cols = S.camera_column_angles(S.CameraModel(), W)
+    for lm in sc.landmarks:
+        col = np.asarray(lm.color, float)
+        close = np.all(np.abs(img.astype(float) - col) <= 0.2 * col + 2, axis=2)
+        ys, xs = np.nonzero(close)
+        assert xs.size > 0, lm.id
+        bearing = math.atan2(lm.shape.center[1] - X[1], lm.shape.center[0] - X[0]) - X[2]
+        mean_col_angle = cols[int(round(xs.mean()))]
+        assert mean_col_angle == pytest.approx(bearing, abs=0.03)
+    # obstacles are dull: no pixel of the obstacle colour is saturated
+    obc = np.asarray(sc.obstacles[0].color, float)
+    assert np.any(np.all(np.abs(img.astype(float) - obc) <= 0.2 * obc + 2, axis=2))
+
+
+def test_render_occlusion_and_perspective():
+    red = [230, 25, 75]
+    near = _room(landmarks=[_lm(1, 2.0, 0.0, r=0.1, color=red)])
+    far = _room(landmarks=[_lm(1, 4.0, 0.0, r=0.1, color=red)])
+
+    def span(img):
+        m = np.all(np.abs(img.astype(int) - red) <= np.array(red) * 0.2 + 2, axis=2)
+        rows = np.nonzero(m[:, 160])[0]
+        cols = np.nonzero(m[int(rows.mean())])[0]
+        return rows.max() - rows.min() + 1, cols.max() - cols.min() + 1
+
+    hn, wn = span(S.render_image(near))
+    hf, wf = span(S.render_image(far))
+    # apparent size ∝ 1 / depth (depth of the front surface: 1.9 m vs 3.9 m)
+    assert hn / hf == pytest.approx(3.9 / 1.9, rel=0.1)
+    assert wn / wf == pytest.approx(2.0, rel=0.15)
+    # a grey box in front hides the landmark in the image, as it does for detection
+    hidden = _room(
+        landmarks=[_lm(1, 2.0, 0.0, r=0.1, color=red)],
+        obstacles=[{"shape": "box", "center": [1.0, 0.0], "size": [0.2, 0.6], "height": 1.0}],
+    )
+    img = S.render_image(hidden)
+    m = np.all(np.abs(img.astype(int) - red) <= np.array(red) * 0.2 + 2, axis=2)
+    assert not m.any()
+    # a taller wall behind a low obstacle still shows above it
+    low = _room(obstacles=[{"shape": "circle", "center": [1.0, 0.0], "radius": 0.3, "height": 0.2}])
+    img = S.render_image(low)
+    assert tuple(img[100, 160]) != tuple(img[200, 160])
+
+
+def test_render_rejects_bad_size():
+    with pytest.raises(ValueError, match="render_image"):
+        S.render_image(World("aisl_lab"), None, 4, 3)
