@@ -19,6 +19,7 @@ deceleration. The robot therefore gets no nearer than ``security - stopping_dist
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from enum import Enum
 
@@ -135,8 +136,13 @@ class StopAndTurn:
     the caller's own controller should drive.
     """
 
-    def __init__(self, config: AvoidanceConfig | None = None) -> None:
+    def __init__(
+        self, config: AvoidanceConfig | None = None, reflex: Callable | None = None
+    ) -> None:
         self.config = config or AvoidanceConfig()
+        #: the decision ``reflex(left, right, security) -> (vx, vtheta)``: :func:`avoid` or a
+        #: student's ``ex07.avoid``; ``vx == 0`` means "blocked", the sign of vtheta the turn.
+        self.reflex = reflex or avoid
         self.state = AvoidState.IDLE
         self.triggers = 0  # consecutive triggers without a completed clear walk
         self.total_triggers = 0
@@ -155,9 +161,13 @@ class StopAndTurn:
         """True when it has triggered ``max_triggers`` times in a row without getting clear."""
         return self.triggers >= self.config.max_triggers
 
+    def _decide(self, sonar_left: float, sonar_right: float) -> tuple[bool, float]:
+        vx, vth = self.reflex(float(sonar_left), float(sonar_right), self.config.security)
+        return float(vx) == 0.0, float(np.sign(vth)) or 1.0
+
     def blocked(self, sonar_left: float, sonar_right: float) -> bool:
-        """Is an echo inside the security distance?"""
-        return min(sonar_left, sonar_right) < self.config.security
+        """Does the reflex stop for these readings (an echo inside the security distance)?"""
+        return self._decide(sonar_left, sonar_right)[0]
 
     def step(
         self, sonar_left: float, sonar_right: float, X_odo
@@ -166,10 +176,10 @@ class StopAndTurn:
         c = self.config
         X = np.asarray(X_odo, dtype=float)
         if self.state is AvoidState.IDLE or self.state is AvoidState.CLEAR:
-            if self.blocked(sonar_left, sonar_right):
-                # Stop and choose the turn away from the nearer side (the paper's reflex).
-                _, vth = avoid(sonar_left, sonar_right, c.security, 0.0, c.turn_rate)
-                self._turn_sign = float(np.sign(vth)) or 1.0
+            blocked, sign = self._decide(sonar_left, sonar_right)
+            if blocked:
+                # Stop and turn away from the nearer side (the paper's reflex).
+                self._turn_sign = sign
                 self.state = AvoidState.TURN
                 self._turned = 0.0
                 self._last_theta = float(X[2])

@@ -44,6 +44,7 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -201,10 +202,24 @@ class PIController:
 
     config: PIConfig = field(default_factory=PIConfig)
     integral: float = 0.0
+    #: Optional replacement of the law with :func:`pi_step`'s first seven arguments, e.g. a
+    #: student's ``ex06.pi_step(e, integral, kp, Ti, T, eps, u0) -> (u, integral)``; limits and
+    #: anti-windup are then applied around it.
+    law: Callable | None = None
 
     def step(self, e: float) -> float:
         """Output ``U`` for error ``e`` (updates the running sum)."""
         c = self.config
+        if self.law is not None:
+            prev = self.integral
+            u, s = self.law(float(e), prev, c.kp, c.Ti, c.T, c.eps, c.u0)
+            u, s = float(u), float(s)
+            hi = np.inf if c.u_max is None else c.u_max
+            lo = -np.inf if c.u_min is None else c.u_min
+            if c.anti_windup and abs(e) > c.eps and ((u > hi and e > 0) or (u < lo and e < 0)):
+                s = prev  # conditional integration around the plugged-in law
+            self.integral = s
+            return float(np.clip(u, lo, hi))
         u, self.integral = pi_step(
             e,
             self.integral,
@@ -336,18 +351,27 @@ class PathFollowerConfig:
 class PathFollower:
     """Closed-loop path following with one paper PI law per axis (along, cross, heading).
 
+    ``law`` optionally replaces :func:`pi_step` (see :attr:`PIController.law`).
     ``command(X_WR_est)`` returns ``(vx, vy, wz)`` in R (m/s, m/s, rad/s) and the
     :class:`PathErrors` it used. See the module docstring for how ``U0`` maps to each axis.
     """
 
-    def __init__(self, path, config: PathFollowerConfig | None = None) -> None:
+    def __init__(
+        self, path, config: PathFollowerConfig | None = None, law: Callable | None = None
+    ) -> None:
         self.path = _as_path(path)
         self.config = config or PathFollowerConfig()
         c = self.config
         lim = c.limits
-        self.along = PIController(replace(c.along, T=c.period, u_min=0.0, u_max=min(c.u0, lim.vx)))
-        self.cross = PIController(replace(c.cross, T=c.period, u_min=-lim.vy, u_max=lim.vy))
-        self.heading = PIController(replace(c.heading, T=c.period, u_min=-lim.wz, u_max=lim.wz))
+        self.along = PIController(
+            replace(c.along, T=c.period, u_min=0.0, u_max=min(c.u0, lim.vx)), law=law
+        )
+        self.cross = PIController(
+            replace(c.cross, T=c.period, u_min=-lim.vy, u_max=lim.vy), law=law
+        )
+        self.heading = PIController(
+            replace(c.heading, T=c.period, u_min=-lim.wz, u_max=lim.wz), law=law
+        )
         self.s_progress = 0.0
 
     def reset(self) -> None:

@@ -1,0 +1,856 @@
+"""The navigation loop of paper Fig. 7, over any NAOqi session (``sim://`` or ``tcp://``).
+
+Every control period ``T`` (0.1 s, the laser's rate)::
+
+    camera: which objects are landmarks?  (LandmarkDetected → id, bearing)
+    laser:  read the scan, cut it into objects, k-means (paper eqs. 7–8) → object centres
+    match:  camera bearings ↔ laser objects → landmark measurements z = [r, φ];
+            the rest are obstacles (or landmarks tracked by nearest neighbour)
+    EKF-SLAM: predict with the odometry increment, update with each landmark (eqs. 1–6)
+    controller: the paper's PI law on the errors between the reference path and the estimate
+    avoidance: an obstacle in the way → the sonar reflex (stop and turn, §3.3) or VFH+
+    move; stop at the goal (or after the last landmark) — or with a clear report when the
+    time/step budget runs out or the robot is boxed in, never an endless walk.
+
+The robot is driven only through :class:`nao_teach.robot.Robot` over the session, so the same
+code runs on the simulator and on a real NAO; the true pose is read from ``NaoTeachSim`` only
+when the session is a simulation, and only for the metrics.
+
+Each step is pluggable (:class:`MissionSteps`), with the exercises' signatures, so a student's
+function drops into the running loop::
+
+    from exercises import ex05_ekf_slam as ex05, ex06_pi as ex06, ex07_avoidance as ex07
+    steps = MissionSteps(predict=ex05.predict, update=ex05.update,
+                         add_landmark=ex05.add_landmark, pi_step=ex06.pi_step, avoid=ex07.avoid)
+    result = run_mission(nao_teach.connect("sim://aisl_lab", seed=1), steps=steps)
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from nao_teach.control.avoidance import AvoidanceConfig, StopAndTurn, avoid
+from nao_teach.control.pi import PathFollower, PathFollowerConfig, path_errors
+from nao_teach.control.planner import VFHConfig, VFHPlanner
+from nao_teach.estimation import ekf_slam
+from nao_teach.geometry import between, compose, from_range_bearing, wrap_angle
+
+__all__ = [
+    "MissionConfig",
+    "MissionSteps",
+    "MissionResult",
+    "Measurement",
+    "Perception",
+    "perceive",
+    "odometry_noise",
+    "reference_path",
+    "run_mission",
+    "fast_mode",
+    "OdometryCalibration",
+    "PAPER_LASER",
+]
+
+Array = np.ndarray
+_URG_STEP = 2 * math.pi / 1024  # URG-04LX angular step [rad]
+
+
+#: ALLaser settings of paper Table 3: ``MissionConfig(**PAPER_LASER)``.
+PAPER_LASER = {"laser_range_mm": (20, 1500), "laser_angle": (-math.pi / 2, math.pi / 2)}
+
+
+def fast_mode() -> bool:
+    """True when ``NAO_TEACH_FAST=1`` (notebooks): shorter budgets, fewer extras."""
+    return os.environ.get("NAO_TEACH_FAST", "") not in ("", "0", "false", "False")
+
+
+# ------------------------------------------------------------------------------ settings
+
+
+@dataclass(frozen=True)
+class MissionConfig:
+    """Settings of one mission.
+
+    Attributes
+    ----------
+    period : control period T [s] (the laser's 10 Hz)
+    controller : ``"pi"`` (closed loop on the estimate) or ``"open_loop"`` (the paper's
+        constant input U0 along each leg, timed, no feedback: Figs. 2 and 9)
+    slam : run EKF-SLAM; False keeps only the odometry prediction (dead reckoning)
+    avoidance : ``"reflex"`` (sonar stop-and-turn, the paper), ``"vfh"`` (laser VFH+) or
+        ``"none"``
+    u0 : the paper's constant input, the nominal forward speed [m/s]
+    goal_tolerance : arrival when the *estimate* is this near the goal [m]
+    max_time : budget of simulated time [s]; None: ``3 × path length / u0 + 30``
+    max_steps : budget of control periods; None: from ``max_time``
+    stop_at_last_landmark : end once every landmark in ``landmark_ids`` has been mapped and
+        the last one has left the view (paper Fig. 7's "last landmark?")
+    landmark_ids : ids the mission expects (default: the scenario's)
+    laser_range_mm, laser_angle : ALLaser settings; default the URG-04LX's rated 4 m over
+        ±120°. Paper Table 3's 20–1500 mm over ±90° (:data:`PAPER_LASER`) also runs, but in
+        aisl_lab the second landmark is then first ranged only after the pose has drifted,
+        and the map inherits that drift
+    sigma_range, sigma_bearing : laser landmark measurement noise (R) [m], [rad]
+    camera_range_frac : camera-only range noise as a fraction of the range (no laser head)
+    odo_* : odometry noise model (Q), see :func:`odometry_noise`
+    pose_sigma0 : initial pose standard deviations [m, m, rad]
+    gate_prob : χ² gate of landmark updates (2 dof)
+    confirm_sightings : camera + laser sightings (mutually within ``confirm_distance``) before
+        a landmark enters the map, so one bad sighting cannot poison it
+    track_unlabelled : also update with laser objects the camera did not label, when they fall
+        unambiguously in the gate of a mapped landmark (the laser sees 180°, the camera 61°)
+    calibrate_odometry, calibration_prior_m : learn the walk's systematic error per metre
+        while two landmarks fix the pose (:class:`OdometryCalibration`)
+    obstacle_window : laser objects nearer than this and within ±``obstacle_halfwidth`` of the
+        path ahead count as "an obstacle in the way" (VFH mode) [m]
+    follower, reflex, vfh : settings of the PI path follower, the reflex and VFH+
+    """
+
+    period: float = 0.1
+    controller: str = "pi"
+    slam: bool = True
+    avoidance: str = "reflex"
+    u0: float = 0.1
+    goal_tolerance: float = 0.03
+    max_time: float | None = None
+    max_steps: int | None = None
+    stop_at_last_landmark: bool = False
+    landmark_ids: tuple[int, ...] | None = None
+    laser_range_mm: tuple[int, int] = (20, 4000)
+    laser_angle: tuple[float, float] = (-2.09, 2.09)
+    sigma_range: float = 0.006
+    sigma_bearing: float = 0.006
+    camera_range_frac: float = 0.05
+    odo_frac_xy: float = 0.10
+    odo_frac_theta: float = 0.10
+    odo_theta_per_m: float = 0.35
+    odo_xy_per_step: float = 0.003
+    odo_theta_per_step: float = 0.004
+    pose_sigma0: tuple[float, float, float] = (1e-3, 1e-3, 1e-3)
+    gate_prob: float = 0.999
+    confirm_sightings: int = 2
+    confirm_distance: float = 0.1
+    track_unlabelled: bool = True
+    calibrate_odometry: bool = True
+    calibration_prior_m: float = 0.5
+    obstacle_window: float = 0.8
+    obstacle_halfwidth: float = 0.35
+    follower: PathFollowerConfig = PathFollowerConfig()
+    reflex: AvoidanceConfig = AvoidanceConfig()
+    vfh: VFHConfig = VFHConfig()
+
+    def __post_init__(self) -> None:
+        if self.controller not in ("pi", "open_loop"):
+            raise ValueError(
+                f"MissionConfig.controller: 'pi' or 'open_loop', got {self.controller!r}"
+            )
+        if self.avoidance not in ("reflex", "vfh", "none"):
+            raise ValueError(
+                f"MissionConfig.avoidance: 'reflex', 'vfh' or 'none', got {self.avoidance!r}"
+            )
+        if not self.period > 0:
+            raise ValueError(f"MissionConfig.period: must be > 0 s, got {self.period}")
+        if self.max_time is not None and not self.max_time > 0:
+            raise ValueError(f"MissionConfig.max_time: must be > 0 s, got {self.max_time}")
+        if self.max_steps is not None and not self.max_steps > 0:
+            raise ValueError(f"MissionConfig.max_steps: must be > 0, got {self.max_steps}")
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """A landmark measurement in R: ``id`` (None: not labelled by the camera), ``z = [r, φ]``
+    [m, rad] and its covariance ``R`` (2, 2)."""
+
+    id: int | None
+    z: Array
+    R: Array
+
+
+@dataclass(frozen=True)
+class Perception:
+    """What one period's perception gives: landmark measurements and obstacle centres in R
+    ``(K, 2)`` [m] with their radii ``(K,)`` [m]; ``points`` the laser points used (N, 2)."""
+
+    landmarks: list[Measurement]
+    obstacles: Array
+    obstacle_radii: Array
+    points: Array
+
+
+def _default_predict(x, P, delta_R, Q):
+    return ekf_slam.predict_odometry(x, P, delta_R, Q)
+
+
+def _default_update(x, P, z, j, R):
+    return ekf_slam.update(x, P, z, j, R)
+
+
+def _default_add_landmark(x, P, z, R):
+    return ekf_slam.add_landmark(x, P, z, R)
+
+
+@dataclass(frozen=True)
+class MissionSteps:
+    """The pluggable steps of the loop, with the exercises' signatures.
+
+    ``perceive(points_R (N,2), marks, mark_size) -> Perception`` (see :func:`perceive`);
+    ``predict(x, P, delta_R, Q) -> (x, P)`` (ex05); ``update(x, P, z, j, R) -> (x, P)`` or
+    ``(x, P, nis)`` (ex05); ``add_landmark(x, P, z, R) -> (x, P)`` (ex05);
+    ``pi_step(e, integral, kp, Ti, T, eps, u0) -> (u, integral)`` (ex06) or None for the
+    package's law with anti-windup; ``avoid(left, right, security) -> (vx, vtheta)`` (ex07).
+    """
+
+    perceive: Callable = field(default=None)  # type: ignore[assignment]
+    predict: Callable = _default_predict
+    update: Callable = _default_update
+    add_landmark: Callable = _default_add_landmark
+    pi_step: Callable | None = None
+    avoid: Callable = avoid
+
+    def __post_init__(self) -> None:
+        if self.perceive is None:
+            object.__setattr__(self, "perceive", perceive)
+        for name in ("perceive", "predict", "update", "add_landmark", "avoid"):
+            if not callable(getattr(self, name)):
+                raise TypeError(
+                    f"MissionSteps.{name}: must be callable, got {getattr(self, name)!r}"
+                )
+
+
+@dataclass
+class MissionResult:
+    """Everything one mission recorded (arrays are per control period, W frame).
+
+    ``status``: ``"goal"`` (reached, on the estimate), ``"last_landmark"``, ``"timeout"``
+    (budget spent), ``"stuck"`` (avoidance boxed in) or ``"error"``; ``message`` says what
+    happened in one line a person can act on. ``true_path`` is None off the simulator.
+    """
+
+    status: str
+    message: str
+    scenario: str
+    seed: int | None
+    config: MissionConfig
+    times: Array
+    est_path: Array
+    est_cov: Array
+    odo_path: Array
+    true_path: Array | None
+    reference: Array
+    commands: Array
+    landmarks: dict[int, Array]
+    landmark_covs: dict[int, Array]
+    true_landmarks: dict[int, Array]
+    obstacle_hits: int = 0
+    collisions: int = 0
+    objects_moved: int = 0
+    avoid_events: int = 0
+    updates: int = 0
+    rejected: int = 0
+    nis: list = field(default_factory=list)
+    nees: Array | None = None
+    min_clearance: float = float("inf")
+    metrics: dict = field(default_factory=dict)
+
+    @property
+    def reached_goal(self) -> bool:
+        return bool(self.metrics.get("reached_goal", False))
+
+
+# ------------------------------------------------------------------------------ pieces
+
+
+def reference_path(scenario) -> Array:
+    """The reference polyline (K, 2) in W: start, then ``waypoints`` when given, else the goal.
+
+    A last waypoint equal to the goal is not repeated; the goal always ends the path.
+    """
+    start = np.asarray(scenario.start, dtype=float)[:2]
+    goal = np.asarray(scenario.goal, dtype=float)[:2]
+    pts = [start]
+    wps = getattr(scenario, "waypoints", None)
+    if wps is not None:
+        for w in np.asarray(wps, dtype=float).reshape(-1, 2):
+            if np.hypot(*(w - pts[-1])) > 1e-6:
+                pts.append(w)
+    if np.hypot(*(goal - pts[-1])) > 1e-6:
+        pts.append(goal)
+    if len(pts) < 2:
+        raise ValueError(f"scenario {scenario.name}: the goal is the start, nothing to do")
+    return np.array(pts)
+
+
+def odometry_noise(delta_R, config: MissionConfig) -> Array:
+    """Process noise Q (3, 3) of one odometry increment ``delta_R = [dx, dy, dθ]`` in R.
+
+    A NAO's walk errs systematically (heading drift per metre, stride scale, lateral creep),
+    which an EKF can only treat as white noise; the per-step standard deviations are inflated
+    accordingly: ``σ_xy = frac_xy·|d| + xy_per_step``, ``σ_θ = frac_θ·|dθ| + θ_per_m·|d| +
+    θ_per_step``, with ``|d|`` the distance walked this step.
+    """
+    d = float(np.hypot(delta_R[0], delta_R[1]))
+    c = config
+    s_xy = c.odo_frac_xy * d + c.odo_xy_per_step * (d > 1e-6 or abs(delta_R[2]) > 1e-6)
+    s_th = (
+        c.odo_frac_theta * abs(float(delta_R[2]))
+        + c.odo_theta_per_m * d
+        + c.odo_theta_per_step * (d > 1e-6 or abs(delta_R[2]) > 1e-6)
+    )
+    return np.diag([s_xy**2, s_xy**2, s_th**2]) + 1e-12 * np.eye(3)
+
+
+def _segments(points: Array, ranges: Array, angles: Array) -> list[np.ndarray]:
+    """Cut a scan into objects at range jumps (uses perception.scan when it is installed)."""
+    try:
+        from nao_teach.perception.scan import Scan, segment
+    except ImportError:  # pragma: no cover - perception not installed
+        Scan = None
+    if Scan is not None:
+        order = np.argsort(angles)
+        sc = Scan(points[order], ranges[order], angles[order])
+        return [order[idx] for idx in segment(sc)]
+    order = np.argsort(angles)
+    p = points[order]
+    jumps = np.flatnonzero(np.hypot(*np.diff(p, axis=0).T) > 0.05) + 1
+    return [order[s] for s in np.split(np.arange(len(p)), jumps) if len(s) >= 3]
+
+
+def _kmeans_objects(points: Array, segs: list[np.ndarray]) -> list[np.ndarray]:
+    """Paper eqs. 7–8: k-means on the object points, k = number of candidate objects, seeded
+    at the segments' centroids (the segmentation tells k; k-means settles the membership)."""
+    if len(segs) <= 1:
+        return segs
+    idx = np.concatenate(segs)
+    X = points[idx]
+    init = np.array([points[s].mean(axis=0) for s in segs])
+    try:
+        from nao_teach.perception.kmeans import KMeans
+
+        labels = KMeans(len(segs), init=init, n_init=1, max_iter=20).fit(X).labels_
+    except Exception:  # noqa: BLE001 - fall back to the segmentation when k-means is unhappy
+        return segs
+    return [idx[labels == k] for k in range(len(segs)) if np.sum(labels == k) >= 3]
+
+
+def perceive(
+    points_R, marks, mark_size: Callable[[int], float], config: MissionConfig | None = None
+):
+    """Camera + laser → landmark measurements and obstacles (the decision of paper Fig. 7).
+
+    Parameters
+    ----------
+    points_R : (N, 2) laser points in R [m] (after ALLaser's filters)
+    marks : camera marks of this period (objects with ``id``, ``bearing`` [rad], ``range`` [m],
+        ``size_x`` [rad]), e.g. :meth:`nao_teach.robot.Robot.landmarks`; may be empty
+    mark_size : ``mark_size(id) -> diameter`` [m]
+    config : MissionConfig (noise levels)
+
+    Returns
+    -------
+    Perception
+        Laser objects are cut at range jumps and grouped by k-means (eqs. 7–8); each object's
+        centre is its nearest point pushed back by its radius along the beam (the centroid of
+        a visible arc lies in front of a round object's centre). A camera mark matched to an
+        object by bearing (one to one, within the mark's half width + 0.05 rad) gives a landmark
+        measurement with laser accuracy; a mark with no laser object gives a camera-only one
+        (range from the mark's size); objects no mark labelled are obstacles (``id=None``
+        measurements are also returned for them, for nearest-neighbour tracking).
+    """
+    cfg = config or MissionConfig()
+    P = np.asarray(points_R, dtype=float).reshape(-1, 2)
+    out: list[Measurement] = []
+    R_laser = np.diag([cfg.sigma_range**2, cfg.sigma_bearing**2])
+    objects = []  # (centre_R (2,), radius, bearing, extent)
+    if len(P):
+        ranges = np.hypot(P[:, 0], P[:, 1])
+        angles = np.arctan2(P[:, 1], P[:, 0])
+        # Objects at the edge of the opening angle are cut by it: their centre is biased.
+        lo = max(float(cfg.laser_angle[0]), -2.09) + 3 * _URG_STEP
+        hi = min(float(cfg.laser_angle[1]), 2.09) - 3 * _URG_STEP
+        segs = [
+            s
+            for s in _segments(P, ranges, angles)
+            if _extent(P[s]) < 0.6 and angles[s].min() > lo and angles[s].max() < hi
+        ]
+        for s in _kmeans_objects(P, segs):
+            pts = P[s]
+            ext = _extent(pts)
+            rho = max(ext / 2.0, 0.01)
+            r_i = ranges[s]
+            k = np.argsort(r_i)[: min(3, len(r_i))]
+            r_near = float(np.mean(r_i[k]))
+            phi = float(np.arctan2(np.mean(np.sin(angles[s])), np.mean(np.cos(angles[s]))))
+            objects.append((r_near, phi, rho, ext))
+    used = set()
+    for m in sorted(marks, key=lambda m: m.range):
+        half = 0.5 * float(getattr(m, "size_x", 0.0)) + 0.05
+        best, best_d = None, half
+        for i, (_, phi, _, _) in enumerate(objects):
+            if i in used:
+                continue
+            d = abs(float(wrap_angle(phi - m.bearing)))
+            if d <= best_d:
+                best, best_d = i, d
+        if best is not None:
+            used.add(best)
+            r_near, phi, _, _ = objects[best]
+            rho = 0.5 * float(mark_size(int(m.id)))
+            out.append(Measurement(int(m.id), np.array([r_near + rho, phi]), R_laser))
+        elif len(P) == 0:
+            s_r = cfg.camera_range_frac * float(m.range)
+            R_cam = np.diag([s_r**2, cfg.sigma_bearing**2])
+            out.append(Measurement(int(m.id), np.array([float(m.range), float(m.bearing)]), R_cam))
+    obs, radii = [], []
+    for i, (r_near, phi, rho, _) in enumerate(objects):
+        if i in used:
+            continue
+        c = (r_near + rho) * np.array([np.cos(phi), np.sin(phi)])
+        obs.append(c)
+        radii.append(rho)
+        out.append(Measurement(None, np.array([r_near + rho, phi]), R_laser))
+    return Perception(
+        landmarks=out,
+        obstacles=np.array(obs).reshape(-1, 2),
+        obstacle_radii=np.array(radii),
+        points=P,
+    )
+
+
+def _extent(pts: Array) -> float:
+    return float(np.hypot(*(pts[-1] - pts[0]))) if len(pts) >= 2 else 0.0
+
+
+# ------------------------------------------------------------------------------ the loop
+
+
+class _SLAM:
+    """The mission's functional EKF-SLAM state, driven by the pluggable steps."""
+
+    def __init__(self, pose0: Array, cov0: Array, steps: MissionSteps, cfg: MissionConfig):
+        self.x = np.asarray(pose0, dtype=float).copy()
+        self.P = np.asarray(cov0, dtype=float).copy()
+        self.steps = steps
+        self.cfg = cfg
+        self.index: dict[int, int] = {}
+        self.tentative: dict[int, list[Array]] = {}
+        self.updates = 0
+        self.rejected = 0
+        self.nis: list[float] = []
+        self.gate = _chi2_2dof(cfg.gate_prob)
+
+    def predict(self, delta_R: Array, Q: Array) -> None:
+        x, P = self.steps.predict(self.x, self.P, delta_R, Q)[:2]
+        self.x, self.P = np.asarray(x, dtype=float), np.asarray(P, dtype=float)
+
+    def _innovation(self, z: Array, j: int, R: Array) -> tuple[Array, Array]:
+        z_hat, H = ekf_slam.observe(self.x, j)
+        nu = np.asarray(z, dtype=float) - z_hat
+        nu[1] = float(wrap_angle(nu[1]))
+        S = H @ self.P @ H.T + R
+        return nu, S
+
+    def _update(self, z: Array, j: int, R: Array) -> bool:
+        nu, S = self._innovation(z, j, R)
+        d2 = float(nu @ np.linalg.solve(S, nu))
+        if not np.isfinite(d2) or d2 > self.gate:
+            self.rejected += 1
+            return False
+        out = self.steps.update(self.x, self.P, np.asarray(z, dtype=float), j, R)
+        self.x, self.P = np.asarray(out[0], dtype=float), np.asarray(out[1], dtype=float)
+        self.P = 0.5 * (self.P + self.P.T)
+        self.updates += 1
+        self.nis.append(d2)
+        return True
+
+    def observe(self, meas: Measurement) -> str:
+        z = np.asarray(meas.z, dtype=float)
+        if not (np.all(np.isfinite(z)) and z[0] > 0):
+            self.rejected += 1
+            return "rejected"
+        if meas.id is None:
+            return self._track(meas)
+        if meas.id in self.index:
+            return "updated" if self._update(z, self.index[meas.id], meas.R) else "rejected"
+        # A new landmark: wait for consistent sightings (one bad one cannot poison the map).
+        m = from_range_bearing(self.x[:3], z)
+        seen = self.tentative.setdefault(meas.id, [])
+        if seen and np.hypot(*(m - seen[-1])) > self.cfg.confirm_distance:
+            seen.clear()
+        seen.append(m)
+        if len(seen) < self.cfg.confirm_sightings:
+            return "tentative"
+        x, P = self.steps.add_landmark(self.x, self.P, z, meas.R)[:2]
+        self.x, self.P = np.asarray(x, dtype=float), np.asarray(P, dtype=float)
+        self.index[meas.id] = (len(self.x) - 3) // 2 - 1
+        del self.tentative[meas.id]
+        return "initialised"
+
+    def _track(self, meas: Measurement) -> str:
+        """Nearest neighbour among mapped landmarks; only an unambiguous match is used."""
+        if not (self.cfg.track_unlabelled and self.index):
+            return "obstacle"
+        d2s = []
+        for lid, j in self.index.items():
+            nu, S = self._innovation(meas.z, j, meas.R)
+            d2s.append((float(nu @ np.linalg.solve(S, nu)), lid))
+        d2s.sort()
+        if d2s[0][0] > self.gate:
+            return "obstacle"
+        if len(d2s) > 1 and d2s[1][0] < self.gate:
+            return "ambiguous"
+        return "updated" if self._update(meas.z, self.index[d2s[0][1]], meas.R) else "rejected"
+
+    def landmarks(self) -> tuple[dict[int, Array], dict[int, Array]]:
+        means, covs = {}, {}
+        for lid, j in self.index.items():
+            sl = slice(3 + 2 * j, 5 + 2 * j)
+            means[lid] = self.x[sl].copy()
+            covs[lid] = self.P[sl, sl].copy()
+        return means, covs
+
+
+class OdometryCalibration:
+    """Online estimate of the walk's systematic error per metre walked (beyond the paper).
+
+    A NAO's walk errs systematically (it curves, its strides are a few per cent off); with one
+    landmark in view the EKF cannot tell a heading error from a sideways one, and an unmodelled
+    curve drives exactly that blind direction. While two or more landmarks fix the whole pose,
+    the corrections the updates make, expressed in R per metre walked, estimate the bias
+    ``c = Σ (EKF increment - odometry increment) / (Σ d + prior_m)`` (3,); later increments
+    are corrected by ``c · d``. ``prior_m=None`` switches it off.
+    """
+
+    def __init__(self, prior_m: float | None = 0.5) -> None:
+        self.enabled = prior_m is not None
+        self.prior_m = float(prior_m or 0.0)
+        self.total = np.zeros(3)
+        self.distance = 0.0
+
+    @property
+    def bias(self) -> Array:
+        """Correction per metre walked ``[dx, dy, dθ]`` in R (m/m, m/m, rad/m)."""
+        return self.total / (self.distance + self.prior_m) if self.distance > 0 else np.zeros(3)
+
+    def correct(self, delta_R: Array) -> Array:
+        if not self.enabled:
+            return np.asarray(delta_R, dtype=float)
+        d = float(np.hypot(delta_R[0], delta_R[1]))
+        return np.asarray(delta_R, dtype=float) + self.bias * d
+
+    def learn(self, delta_raw: Array, delta_est: Array) -> None:
+        d = float(np.hypot(delta_raw[0], delta_raw[1]))
+        if not self.enabled or d < 1e-4:
+            return
+        diff = np.asarray(delta_est, dtype=float) - np.asarray(delta_raw, dtype=float)
+        diff[2] = float(wrap_angle(diff[2]))
+        self.total += diff
+        self.distance += d
+
+
+def _chi2_2dof(prob: float) -> float:
+    return float(-2.0 * math.log(1.0 - prob))  # χ² quantile with 2 dof, closed form
+
+
+def _open_loop_plan(path: Array, start_theta: float, u0: float, wz: float) -> list[tuple]:
+    """Timed constant commands (turn, walk) for each leg: the paper's fixed input U0."""
+    plan = []
+    th = start_theta
+    for a, b in zip(path[:-1], path[1:], strict=True):
+        psi = float(np.arctan2(b[1] - a[1], b[0] - a[0]))
+        dth = float(wrap_angle(psi - th))
+        if abs(dth) > 1e-3:
+            plan.append(((0.0, 0.0, math.copysign(wz, dth)), abs(dth) / wz))
+        plan.append(((u0, 0.0, 0.0), float(np.hypot(*(b - a))) / u0))
+        th = psi
+    return plan
+
+
+def _robot(session):
+    from nao_teach.robot import Robot
+
+    return Robot(session)
+
+
+def _session_scenario(session, scenario):
+    from nao_teach.sim.world import load_scenario
+
+    if scenario is not None:
+        return load_scenario(scenario)
+    backend = getattr(session, "backend", None)
+    if backend is not None and getattr(backend, "scenario", None) is not None:
+        return backend.scenario
+    try:
+        return load_scenario(session.service("NaoTeachSim").getScenario())
+    except Exception as exc:  # noqa: BLE001
+        raise ValueError(
+            "run_mission: pass scenario= (the reference path) for a session that is not a "
+            f"simulation ({exc})"
+        ) from None
+
+
+def run_mission(
+    session,
+    scenario=None,
+    config: MissionConfig | None = None,
+    steps: MissionSteps | None = None,
+    seed: int | None = None,
+    *,
+    record_scans: bool = False,
+) -> MissionResult:
+    """Run the loop of paper Fig. 7 until the goal, the last landmark, or the budget.
+
+    Parameters
+    ----------
+    session : a NAOqi session (``nao_teach.connect(...)``), simulated or real
+    scenario : scenario name/file/dict giving the reference path (start, waypoints, goal) and,
+        in simulation, the true landmark positions; default: the session's own scenario
+    config : MissionConfig
+    steps : MissionSteps (pluggable functions); default: the package's
+    seed : recorded in the result (the session's own seed sets the simulation's randomness)
+    record_scans : keep every period's laser points in ``result.metrics["scans"]`` (memory)
+
+    Returns
+    -------
+    MissionResult (``metrics`` holds the DESIGN §6 numbers when the true pose is known)
+    """
+    cfg = config or MissionConfig()
+    steps = steps or MissionSteps()
+    scen = _session_scenario(session, scenario)
+    path = reference_path(scen)
+    robot = _robot(session)
+    names = set(session.services())
+    simulated = "NaoTeachSim" in names
+    sim = session.service("NaoTeachSim") if simulated else None
+    T = cfg.period
+    length = float(np.sum(np.hypot(*np.diff(path, axis=0).T)))
+    max_time = cfg.max_time if cfg.max_time is not None else 3.0 * length / cfg.u0 + 30.0
+    if fast_mode() and cfg.max_time is None:
+        max_time = min(max_time, 2.0 * length / cfg.u0 + 20.0)
+    max_steps = cfg.max_steps or int(math.ceil(max_time / T))
+
+    if robot.has_laser and "ALLaser" in names:
+        laser = session.service("ALLaser")
+        laser.laserON()
+        laser.setOpeningAngle(float(cfg.laser_angle[0]), float(cfg.laser_angle[1]))
+        laser.setDetectingLength(int(cfg.laser_range_mm[0]), int(cfg.laser_range_mm[1]))
+    robot.sonar()  # subscribe
+    robot.landmarks()
+
+    start = np.asarray(scen.start, dtype=float)
+    odo0 = robot.odometry()
+    odo_prev = odo0
+    cov0 = np.diag(np.square(cfg.pose_sigma0))
+    slam = _SLAM(start, cov0, steps, cfg)
+    follower = PathFollower(path, replace(cfg.follower, period=T, u0=cfg.u0), law=steps.pi_step)
+    reflex = StopAndTurn(cfg.reflex, reflex=steps.avoid)
+    vfh = VFHPlanner(cfg.vfh)
+    plan = (
+        _open_loop_plan(path, float(start[2]), cfg.u0, 0.3) if cfg.controller == "open_loop" else []
+    )
+    plan_i, plan_t = 0, 0.0
+    calib = OdometryCalibration(cfg.calibration_prior_m if cfg.calibrate_odometry else None)
+
+    times, est, covs, odo_w, truth, cmds = [], [], [], [], [], []
+    t0 = session.time() if hasattr(session, "time") else 0.0
+    status, message = "timeout", ""
+    ids_expected = set(cfg.landmark_ids or [lm.id for lm in scen.landmarks])
+    seen_ids: set[int] = set()
+    last_seen_step: dict[int, int] = {}
+    min_clear = float("inf")
+
+    def record(cmd):
+        times.append((session.time() if hasattr(session, "time") else 0.0) - t0)
+        est.append(slam.x[:3].copy())
+        covs.append(slam.P[:3, :3].copy())
+        odo_w.append(compose(start, between(odo0, odo_prev)))
+        if sim is not None:
+            truth.append(np.asarray(sim.getTruePose(), dtype=float))
+        cmds.append(np.asarray(cmd, dtype=float))
+
+    record((0.0, 0.0, 0.0))
+    for k in range(max_steps):
+        # -- odometry → EKF predict (eq. 2)
+        odo = robot.odometry()
+        delta = between(odo_prev, odo)
+        odo_prev = odo
+        x_before = slam.x[:3].copy()
+        slam.predict(calib.correct(delta), odometry_noise(delta, cfg))
+        # -- camera → laser → k-means → landmark or obstacle
+        marks = robot.landmarks()
+        pts = robot.laser_scan().points if robot.has_laser else np.zeros((0, 2))
+        per = steps.perceive(pts, marks, robot.mark_size, cfg)
+        if cfg.slam:
+            n_upd = slam.updates
+            for meas in per.landmarks:
+                st = slam.observe(meas)
+                if meas.id is not None and st in ("updated", "initialised"):
+                    seen_ids.add(meas.id)
+                    last_seen_step[meas.id] = k
+            # Two or more landmarks this period fix the whole pose: learn the walk's bias.
+            if slam.updates - n_upd >= 2:
+                calib.learn(delta, between(x_before, slam.x[:3]))
+        X_est = slam.x[:3].copy()
+        left, right = robot.sonar()
+        min_clear = min(min_clear, left, right)
+        # -- controller (or the open-loop plan), avoidance
+        err = path_errors(X_est, path, s_min=follower.s_progress - 0.3)
+        if cfg.controller == "open_loop":
+            if plan_i >= len(plan):
+                status, message = "goal", "open-loop plan finished (the goal, by the clock)"
+                break
+            cmd, dur = plan[plan_i]
+            plan_t += T
+            if plan_t >= dur - 1e-9:
+                plan_i, plan_t = plan_i + 1, 0.0
+        else:
+            goal_d = float(np.hypot(*(X_est[:2] - path[-1])))
+            if goal_d <= cfg.goal_tolerance or (err.along <= 0.0 and goal_d < 0.1):
+                status = "goal"
+                message = f"goal reached (estimate {goal_d:.3f} m from it) after {k * T:.1f} s"
+                break
+            cmd, err = follower.command(X_est)
+        if cfg.avoidance == "reflex":
+            rc = reflex.step(left, right, odo)
+            if reflex.stuck:
+                status = "stuck"
+                message = (
+                    f"avoidance boxed in: {reflex.triggers} stop-and-turns in a row at "
+                    f"estimate {np.round(X_est[:2], 2).tolist()}; the goal is unreachable"
+                )
+                break
+            if rc is not None:
+                cmd = rc
+                follower.reset()
+        elif cfg.avoidance == "vfh" and cfg.controller == "pi":
+            ahead = _in_the_way(per, cfg)
+            if ahead:
+                la = _lookahead_point(path, err.s + 0.5)
+                rel = la - X_est[:2]
+                target = float(wrap_angle(np.arctan2(rel[1], rel[0]) - X_est[2]))
+                cmd = vfh.command(per.points, target)
+                follower.reset()
+        if (
+            cfg.stop_at_last_landmark
+            and ids_expected
+            and ids_expected <= seen_ids
+            and all(k - last_seen_step[i] > 10 for i in ids_expected)
+        ):
+            status = "last_landmark"
+            message = f"every landmark mapped ({sorted(ids_expected)}); stopping (paper Fig. 7)"
+            break
+        # -- move
+        robot.move(*cmd)
+        session.sleep(T)
+        record(cmd)
+    else:
+        X_est = slam.x[:3]
+        rest = float(np.hypot(*(X_est[:2] - path[-1])))
+        message = (
+            f"goal not reached within the budget ({max_steps} steps, {max_steps * T:.0f} s): "
+            f"the estimate is still {rest:.2f} m from the goal {path[-1].round(2).tolist()}"
+            " - is it reachable?"
+        )
+    robot.stop()
+    session.sleep(T)
+    odo = robot.odometry()
+    delta = between(odo_prev, odo)
+    odo_prev = odo
+    slam.predict(delta, odometry_noise(delta, cfg))
+    record((0.0, 0.0, 0.0))
+
+    means, lcovs = slam.landmarks()
+    result = MissionResult(
+        status=status,
+        message=message,
+        scenario=scen.name,
+        seed=seed,
+        config=cfg,
+        times=np.array(times),
+        est_path=np.array(est),
+        est_cov=np.array(covs),
+        odo_path=np.array(odo_w),
+        true_path=np.array(truth) if truth else None,
+        reference=path,
+        commands=np.array(cmds),
+        landmarks=means,
+        landmark_covs=lcovs,
+        true_landmarks={
+            int(lm.id): np.asarray(lm.shape.center, dtype=float) for lm in scen.landmarks
+        },
+        collisions=int(sim.getCollisions()) if sim is not None else 0,
+        objects_moved=int(sim.getObjectsMoved()) if sim is not None else 0,
+        avoid_events=int(reflex.total_triggers),
+        updates=slam.updates,
+        rejected=slam.rejected,
+        nis=slam.nis,
+        min_clearance=min_clear,
+    )
+    result.metrics = mission_metrics(result)
+    return result
+
+
+def _in_the_way(per: Perception, cfg: MissionConfig) -> bool:
+    """An unlabelled laser object (an obstacle) within the window, near the way ahead."""
+    for c, r in zip(per.obstacles, per.obstacle_radii, strict=True):
+        if 0.0 < c[0] < cfg.obstacle_window and abs(c[1]) < cfg.obstacle_halfwidth + r:
+            return True
+    return False
+
+
+def _lookahead_point(path: Array, s: float) -> Array:
+    seg = np.hypot(*np.diff(path, axis=0).T)
+    s0 = np.concatenate([[0.0], np.cumsum(seg)])
+    s = min(max(s, 0.0), s0[-1])
+    k = int(np.clip(np.searchsorted(s0, s, side="right") - 1, 0, len(seg) - 1))
+    t = (s - s0[k]) / seg[k] if seg[k] > 0 else 0.0
+    return path[k] + t * (path[k + 1] - path[k])
+
+
+# ------------------------------------------------------------------------------ metrics
+
+
+def _dist_to_path(p: Array, path: Array) -> Array:
+    a, b = path[:-1], path[1:]
+    d = b - a
+    L2 = np.maximum(np.sum(d * d, axis=1), 1e-12)
+    t = np.clip(((p[:, None, :] - a[None]) * d[None]).sum(-1) / L2[None], 0, 1)
+    foot = a[None] + t[..., None] * d[None]
+    return np.min(np.hypot(*(p[:, None, :] - foot).transpose(2, 0, 1)), axis=1)
+
+
+def pose_nees(err: Array, cov: Array) -> Array:
+    """NEES ``eᵀ P⁻¹ e`` of pose errors (N, 3) against covariances (N, 3, 3), θ wrapped."""
+    e = np.array(err, dtype=float)
+    e[:, 2] = wrap_angle(e[:, 2])
+    return np.einsum("ni,ni->n", e, np.linalg.solve(cov, e[..., None])[..., 0])
+
+
+def mission_metrics(r: MissionResult) -> dict:
+    """The DESIGN §6 metrics of one run (needs the true path, i.e. a simulation).
+
+    ``goal_error_m``: true final position to goal; ``estimation_rmse_m``: RMS of true minus
+    estimated position over the run; ``tracking_rmse_m``: RMS distance of the true path from
+    the reference polyline; ``nees_mean``: mean pose NEES (3 dof) over the run.
+    """
+    if r.true_path is None or len(r.true_path) == 0:
+        return {}
+    tp = r.true_path
+    goal = r.reference[-1]
+    goal_err = float(np.hypot(*(tp[-1, :2] - goal)))
+    est_err = np.hypot(*(tp[:, :2] - r.est_path[:, :2]).T)
+    nees = pose_nees(tp - r.est_path, r.est_cov)
+    r.nees = nees
+    return {
+        "reached_goal": bool(goal_err <= 0.10),
+        "goal_error_m": goal_err,
+        "estimation_rmse_m": float(np.sqrt(np.mean(est_err**2))),
+        "tracking_rmse_m": float(np.sqrt(np.mean(_dist_to_path(tp[:, :2], r.reference) ** 2))),
+        "collisions": int(r.collisions),
+        "objects_moved": int(r.objects_moved),
+        "duration_s": float(r.times[-1]) if len(r.times) else 0.0,
+        "nees_mean": float(np.mean(nees)),
+    }
