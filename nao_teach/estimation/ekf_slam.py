@@ -80,7 +80,8 @@ def _vec(a: ArrayLike, name: str, n: int) -> Array:
     a = np.asarray(a, dtype=float)
     if a.shape != (n,):
         raise ValueError(f"{name}: expected shape ({n},), got {a.shape}")
-    if not np.all(np.isfinite(a)):
+    # math.isfinite on a few Python floats is several times cheaper than np.isfinite + all
+    if not all(map(math.isfinite, a.tolist())):
         raise ValueError(f"{name}: contains NaN or inf: {a!r}")
     return a
 
@@ -89,8 +90,39 @@ def _cov(a: ArrayLike, name: str, n: int, *, semi: bool = True) -> Array:
     a = np.asarray(a, dtype=float)
     if a.shape != (n, n):
         raise ValueError(f"{name}: expected shape ({n}, {n}), got {a.shape}")
-    if not np.all(np.isfinite(a)):
+    if not np.isfinite(a).all():
         raise ValueError(f"{name}: contains NaN or inf")
+    if n == 3 or n == 2:
+        # small covariances (Q, M): symmetry and minors in scalars, no LAPACK call
+        if n == 3:
+            (a00, a01, a02), (a10, a11, a12), (a20, a21, a22) = a.tolist()
+        else:
+            (a00, a01), (a10, a11) = a.tolist()
+            a02 = a12 = a20 = a21 = 0.0
+            a22 = 1.0  # embeds the 2x2 as blockdiag(a, 1): same definiteness
+        if not all(map(math.isfinite, (a00, a01, a02, a10, a11, a12, a20, a21, a22))):
+            raise ValueError(f"{name}: contains NaN or inf")
+        sc = max(abs(a00), abs(a11), abs(a22), abs(a01), abs(a02), abs(a12), 1e-300)
+        if abs(a01 - a10) > 1e-9 * sc or abs(a02 - a20) > 1e-9 * sc or abs(a12 - a21) > 1e-9 * sc:
+            raise ValueError(f"{name}: not symmetric")
+        m01 = a00 * a11 - a01 * a01
+        det = (
+            a00 * (a11 * a22 - a12 * a12)
+            - a01 * (a01 * a22 - a12 * a02)
+            + a02 * (a01 * a12 - a11 * a02)
+        )
+        if semi:  # PSD <=> every principal minor >= 0
+            t1, t2, t3 = -1e-12 * sc, -1e-12 * sc * sc, -1e-12 * sc * sc * sc
+            ok = (
+                min(a00, a11, a22) >= t1
+                and min(m01, a00 * a22 - a02 * a02, a11 * a22 - a12 * a12) >= t2
+                and det >= t3
+            )
+        else:  # PD <=> leading principal minors > 0 (Sylvester)
+            ok = a00 > 0.0 and m01 > 0.0 and det > 0.0
+        if not ok:
+            raise ValueError(f"{name}: not positive {'semi-' if semi else ''}definite")
+        return a
     scale = max(float(np.max(np.abs(a))), 1e-300)
     if np.max(np.abs(a - a.T)) > 1e-9 * scale:
         raise ValueError(f"{name}: not symmetric")
@@ -138,12 +170,15 @@ def _predict_robot_block(x: Array, P: Array, pose_new: Array, F_x: Array, Q_W: A
     """P ← F P Fᵀ + Q with F = blockdiag(F_x, I): only the robot rows/columns change (eq. 2)."""
     x_new = x.copy()
     x_new[:3] = pose_new
+    # F_x = I + [f02, f12] in column 2: F P Fᵀ is two row and two column axpys
+    f02, f12 = float(F_x[0, 2]), float(F_x[1, 2])
     P_new = P.copy()
-    P_rm = F_x @ P[:3, 3:]
-    Prr = F_x @ P[:3, :3] @ F_x.T + Q_W
-    P_new[:3, :3] = 0.5 * (Prr + Prr.T)
-    P_new[:3, 3:] = P_rm
-    P_new[3:, :3] = P_rm.T
+    P_new[0] += f02 * P[2]
+    P_new[1] += f12 * P[2]
+    P_new[:, 0] += f02 * P_new[:, 2]
+    P_new[:, 1] += f12 * P_new[:, 2]
+    Prr = P_new[:3, :3] + Q_W
+    P_new[:3, :3] = 0.5 * (Prr + Prr.T)  # summation order differs by a rounding between sides
     return x_new, P_new
 
 
@@ -424,29 +459,55 @@ def observe(x: ArrayLike, j: int) -> tuple[Array, Array]:
     return z_hat, H
 
 
+def _check_R(R: ArrayLike) -> Array:
+    R = np.asarray(R, dtype=float)
+    if R.shape != (2, 2):
+        raise ValueError(f"R: expected a (2, 2) matrix, got shape {R.shape}")
+    (a, b), (c, d) = R.tolist()
+    if not (math.isfinite(a) and math.isfinite(b) and math.isfinite(c) and math.isfinite(d)):
+        raise ValueError(f"R: contains NaN or inf: {R.tolist()}")
+    if abs(b - c) > 1e-12 * max(abs(a), abs(d), 1e-300):
+        raise ValueError(f"R: not symmetric: {R.tolist()}")
+    if a <= 0.0 or a * d - b * c <= 0.0:
+        raise ValueError(f"R: not positive definite: {R.tolist()}")
+    return R
+
+
 def _check_z_R(z: ArrayLike, R: ArrayLike) -> tuple[Array, Array]:
     z = _vec(z, "z", 2)
     if z[0] <= 0.0:
         raise ValueError(f"z: range must be > 0, got {z[0]}")
-    R = np.asarray(R, dtype=float)
-    if R.shape != (2, 2) or not np.all(np.isfinite(R)):
-        raise ValueError(f"R: expected a finite (2, 2) matrix, got {R!r}")
-    if abs(R[0, 1] - R[1, 0]) > 1e-12 * max(abs(R[0, 0]), abs(R[1, 1]), 1e-300):
-        raise ValueError("R: not symmetric")
-    if R[0, 0] <= 0.0 or R[0, 0] * R[1, 1] - R[0, 1] * R[1, 0] <= 0.0:
-        raise ValueError(f"R: not positive definite: {R.tolist()}")
-    return z, R
+    return z, _check_R(R)
 
 
 def _sparse_innovation(x, P, z, j, R):
-    """ν, S, P Hᵀ for landmark j using the 5 non-zero columns of H."""
-    sl = landmark_slice(j)
-    z_hat, H_r, H_m = observe_point(x[:3], x[sl])
-    PHt = P[:, :3] @ H_r.T + P[:, sl] @ H_m.T  # (n, 2)
-    S = H_r @ PHt[:3] + H_m @ PHt[sl] + R
-    S = 0.5 * (S + S.T)
-    nu = z - z_hat
-    nu[1] = _wrap(nu[1])
+    """ν (2,), S (2, 2) and P Hᵀ (n, 2) for landmark j from the 5 non-zero columns of H.
+
+    With ``d = m − p`` and ``q = |d|²``: ``H_r = [[−dx/r, −dy/r, 0], [dy/q, −dx/q, −1]]`` and
+    ``H_m = −H_r[:, :2]``, so ``P Hᵀ`` needs only ``P[:, 0:2] − P[:, m]`` and ``P[:, 2]``.
+    """
+    lj = 3 + 2 * j
+    xr, yr, th, mx, my = x[0], x[1], x[2], x[lj], x[lj + 1]
+    dx, dy = float(mx - xr), float(my - yr)
+    q = dx * dx + dy * dy
+    if q < 1e-18:
+        raise ValueError("landmark coincides with the robot position: bearing undefined")
+    r = math.sqrt(q)
+    c0 = P[:, 0] - P[:, lj]
+    c1 = P[:, 1] - P[:, lj + 1]
+    a0, a1 = -dx / r, -dy / r  # range row
+    b0, b1 = dy / q, -dx / q  # bearing row (and −1 on θ)
+    PHt = np.empty((P.shape[0], 2))
+    PHt[:, 0] = a0 * c0 + a1 * c1
+    PHt[:, 1] = b0 * c0 + b1 * c1 - P[:, 2]
+    g0 = PHt[0] - PHt[lj]
+    g1 = PHt[1] - PHt[lj + 1]
+    g2 = PHt[2]
+    S = np.empty((2, 2))
+    S[0, 0] = a0 * g0[0] + a1 * g1[0] + R[0, 0]
+    S[1, 1] = b0 * g0[1] + b1 * g1[1] - g2[1] + R[1, 1]
+    S[0, 1] = S[1, 0] = 0.5 * (a0 * g0[1] + a1 * g1[1] + b0 * g0[0] + b1 * g1[0] - g2[0]) + R[0, 1]
+    nu = np.array([z[0] - r, _wrap(z[1] - math.atan2(dy, dx) + th)])
     return nu, S, PHt
 
 
@@ -462,25 +523,62 @@ def innovation(
     return nu, S
 
 
+def _chol2(S: Array) -> tuple[float, float, float]:
+    """Cholesky factor ``[[l11, 0], [l21, l22]]`` of a 2x2 S in scalars (no LAPACK call)."""
+    a, b, c = float(S[0, 0]), float(S[0, 1]), float(S[1, 1])
+    if not (a > 0.0 and a * c - b * b > 0.0):
+        raise ValueError("S = H P Hᵀ + R: not positive definite")
+    l11 = math.sqrt(a)
+    l21 = b / l11
+    return l11, l21, math.sqrt(c - l21 * l21)
+
+
 def _correct(x, P, nu, S, PHt, joseph=False, H=None, R=None):
-    """Eqs. 4–6 given ν, S and P Hᵀ. Returns (x, P, nis)."""
+    """Eqs. 4–6 given ν, S and P Hᵀ. Returns (x, P, nis).
+
+    With ``S = L Lᵀ`` (Cholesky) and ``U = P Hᵀ L⁻ᵀ``: ``K = P Hᵀ S⁻¹ = U L⁻¹`` (eq. 4),
+    ``K ν = U w`` with ``w = L⁻¹ ν`` (eq. 5), ``K S Kᵀ = U Uᵀ`` (eq. 6) and ``NIS = wᵀ w``.
+    For one range-bearing measurement (m ≤ 2) the factorisation is done in scalars and
+    ``P − U Uᵀ`` as rank-1 outer products, which are exactly symmetric.
+    """
+    m = nu.size
+    if m <= 2 and not joseph:
+        if m == 1:
+            s11 = float(S[0, 0])
+            if not s11 > 0.0:
+                raise ValueError("S = H P Hᵀ + R: not positive definite")
+            l11 = math.sqrt(s11)
+            u0 = PHt[:, 0] / l11
+            w0 = float(nu[0]) / l11
+            x_new = x + u0 * w0
+            P_new = P - u0[:, None] * u0
+            nis = w0 * w0
+        else:
+            l11, l21, l22 = _chol2(S)
+            u0 = PHt[:, 0] / l11
+            u1 = (PHt[:, 1] - l21 * u0) / l22
+            w0 = float(nu[0]) / l11
+            w1 = (float(nu[1]) - l21 * w0) / l22
+            x_new = x + u0 * w0 + u1 * w1
+            P_new = P - (u0[:, None] * u0 + u1[:, None] * u1)
+            nis = w0 * w0 + w1 * w1
+        x_new[2] = _wrap(x_new[2])
+        return x_new, P_new, nis
     try:
         L = np.linalg.cholesky(S)
     except np.linalg.LinAlgError:
         raise ValueError("S = H P Hᵀ + R: not positive definite") from None
-    # K = P Hᵀ S⁻¹ (eq. 4) by triangular solves; U = P Hᵀ L⁻ᵀ so that K S Kᵀ = U Uᵀ
     U = np.linalg.solve(L, PHt.T).T  # (n, m)
     w_ = np.linalg.solve(L, nu)
     nis = float(w_ @ w_)
-    K = np.linalg.solve(L.T, U.T).T
-    x_new = x + K @ nu  # eq. 5
+    x_new = x + U @ w_  # eq. 5
     x_new[2] = _wrap(x_new[2])
     if joseph:
-        n = x.size
-        IKH = np.eye(n) - K @ H
+        K = np.linalg.solve(L.T, U.T).T
+        IKH = np.eye(x.size) - K @ H
         P_new = IKH @ P @ IKH.T + K @ R @ K.T
     else:
-        P_new = P - U @ U.T  # eq. 6: P − K S Kᵀ, rank-m and symmetric by construction
+        P_new = P - U @ U.T  # eq. 6: P − K S Kᵀ
     return x_new, 0.5 * (P_new + P_new.T), nis
 
 
@@ -795,7 +893,10 @@ class EKFSLAM:
         else:
             return self._new_landmark(lid, zz, R)
         S = 0.5 * (S + S.T)
-        d2 = float(nu @ np.linalg.solve(S, nu))
+        l11, l21, l22 = _chol2(S)
+        w0 = float(nu[0]) / l11
+        w1 = (float(nu[1]) - l21 * w0) / l22
+        d2 = w0 * w0 + w1 * w1
         rows = slice(0, 2)
         if not d2 <= self._gate:
             if not (self.settings.bearing_fallback and nu[1] ** 2 <= self._gate1 * S[1, 1]):
