@@ -275,8 +275,11 @@ def ray_cast_fan(
     """:func:`ray_cast` from the origin for a fan of rays sorted by angle (a laser scan).
 
     Same results as ``ray_cast(zeros(2), angles, ...)``, but each primitive is tested only
-    against the rays inside the angle it subtends, so the work grows with the rays that can hit,
-    not rays × primitives (faster for rooms with many primitives).
+    against the rays inside the angle it subtends (found by binary search), so the work grows
+    with the (ray, primitive) pairs that can hit rather than with rays × primitives. Inside its
+    arc a ray always meets the primitive, so no hit tests are needed: ``t = cross(a, e) /
+    cross(d, e)`` for a segment from ``a`` along ``e``, ``t = d·c − sqrt((d·c)² − |c|² + r²)``
+    for a circle. Where two primitives tie (a box corner) either index may be reported.
 
     Parameters
     ----------
@@ -291,62 +294,48 @@ def ray_cast_fan(
     seg = np.zeros((0, 2, 2)) if segments is None else np.asarray(segments, float).reshape(-1, 2, 2)
     cir = np.zeros((0, 3)) if circles is None else np.asarray(circles, float).reshape(-1, 3)
     m, k = seg.shape[0], cir.shape[0]
-    eps = 1e-9
-    los, his, owns = [], [], []
-    if m:
-        ap = np.arctan2(seg[:, 0, 1], seg[:, 0, 0])
-        aq = np.arctan2(seg[:, 1, 1], seg[:, 1, 0])
-        lo, hi = np.minimum(ap, aq), np.maximum(ap, aq)
-        wrap = hi - lo > np.pi  # the segment passes behind, across ±π: arc hi .. lo + 2π
-        lo, hi = np.where(wrap, hi, lo), np.where(wrap, lo + 2 * np.pi, hi)
-        parts = _arcs(lo - eps, hi + eps, np.arange(m))
-        los.append(parts[0]), his.append(parts[1]), owns.append(parts[2])
-    if k:
-        dc = np.hypot(cir[:, 0], cir[:, 1])
-        out = np.flatnonzero(dc > cir[:, 2])  # rays from inside a circle never hit it
-        half = np.arcsin(cir[out, 2] / dc[out])
-        ac = np.arctan2(cir[out, 1], cir[out, 0])
-        parts = _arcs(ac - half - eps, ac + half + eps, out + m)
-        los.append(parts[0]), his.append(parts[1]), owns.append(parts[2])
-    if not los:
+    if m + k == 0:
         return best, hit
-    lo, hi, own = np.concatenate(los), np.concatenate(his), np.concatenate(owns)
+    eps = 1e-9  # rays exactly through an end point or tangent count as hits
+    # Arc [lo, hi] subtended by each primitive (hi may exceed π; _arcs splits it).
+    ap = np.arctan2(seg[:, 0, 1], seg[:, 0, 0])
+    aq = np.arctan2(seg[:, 1, 1], seg[:, 1, 0])
+    lo_s, hi_s = np.minimum(ap, aq), np.maximum(ap, aq)
+    wrap = hi_s - lo_s > np.pi  # the segment passes behind, across ±π: arc hi .. lo + 2π
+    lo_s, hi_s = np.where(wrap, hi_s, lo_s), np.where(wrap, lo_s + 2 * np.pi, hi_s)
+    dc = np.hypot(cir[:, 0], cir[:, 1])
+    out = np.flatnonzero(dc > cir[:, 2])  # rays from inside a circle never hit it
+    half = np.arcsin(cir[out, 2] / dc[out])
+    ac = np.arctan2(cir[out, 1], cir[out, 0])
+    lo, hi, own = _arcs(
+        np.concatenate([lo_s, ac - half]) - eps,
+        np.concatenate([hi_s, ac + half]) + eps,
+        np.concatenate([np.arange(m), out + m]),
+    )
     i0 = np.searchsorted(A, lo, "left")
     cnt = np.maximum(np.searchsorted(A, hi, "right") - i0, 0)
     tot = int(cnt.sum())
     if tot == 0:
         return best, hit
-    # (ray, primitive) candidate pairs, ray indices i0 .. i0 + cnt - 1 for each interval
+    # (ray, primitive) pairs: rays i0 .. i0 + cnt - 1 of each arc
     prim = np.repeat(own, cnt)
     beam = np.arange(tot) - np.repeat(np.cumsum(cnt) - cnt - i0, cnt)
     bx, by = dx[beam], dy[beam]
-    t = np.full(tot, np.inf)
+    # Per-primitive coefficients: segments (ax, ay, ex, ey), circles (cx, cy, |c|² − r², 0).
+    coef = np.zeros((m + k, 4))
+    coef[:m, 0:2] = seg[:, 0]
+    coef[:m, 2:4] = seg[:, 1] - seg[:, 0]
+    coef[m:, 0:2] = cir[:, :2]
+    coef[m:, 2] = dc * dc - cir[:, 2] ** 2
+    g0, g1, g2, g3 = coef[prim].T
     with np.errstate(divide="ignore", invalid="ignore"):
-        iss = prim < m
-        if m and iss.any():
-            s = prim[iss]
-            ax, ay = seg[s, 0, 0], seg[s, 0, 1]
-            ex, ey = seg[s, 1, 0] - ax, seg[s, 1, 1] - ay
-            inv = 1.0 / (bx[iss] * ey - by[iss] * ex)
-            ts = (ax * ey - ay * ex) * inv
-            us = (ax * by[iss] - ay * bx[iss]) * inv
-            t[iss] = np.where((ts > 1e-9) & (us >= 0.0) & (us <= 1.0), ts, np.inf)
-        ic = ~iss
-        if k and ic.any():
-            c = prim[ic] - m
-            cx, cy, r = cir[c, 0], cir[c, 1], cir[c, 2]
-            b = -(bx[ic] * cx + by[ic] * cy)
-            tc = -b - np.sqrt(b * b - (cx * cx + cy * cy - r * r))
-            t[ic] = np.where(tc > 1e-9, tc, np.inf)
-    good = np.flatnonzero(t <= max_range)
-    if good.size == 0:
-        return best, hit
-    t, beam, prim = t[good], beam[good], prim[good]
-    order = np.lexsort((t, beam))  # by ray, nearest first
-    bs = beam[order]
-    first = np.ones(bs.shape[0], dtype=bool)
-    first[1:] = bs[1:] != bs[:-1]
-    sel = order[first]
-    best[beam[sel]] = t[sel]
-    hit[beam[sel]] = prim[sel]
+        ts = (g0 * g3 - g1 * g2) / (bx * g3 - by * g2)
+        dcp = bx * g0 + by * g1
+        tc = dcp - np.sqrt(np.maximum(dcp * dcp - g2, 0.0))
+    t = np.where(prim < m, ts, tc)
+    t[~(t > 1e-9)] = np.inf  # nan (degenerate) or behind
+    np.minimum.at(best, beam, t)
+    best[~(best <= max_range)] = np.inf
+    win = (t == best[beam]) & (t < np.inf)
+    hit[beam[win]] = prim[win]
     return best, hit

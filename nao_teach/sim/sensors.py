@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from nao_teach.geometry import ray_cast, ray_cast_dirs, ray_cast_fan, ray_hits
+from nao_teach.geometry import ray_cast, ray_cast_fan, ray_hits
 
 from .world import World
 
@@ -69,9 +69,6 @@ DETECTING_LENGTH_MAX_MM = 5600
 _LASER_ANGLES = (np.arange(STEP_FIRST, STEP_LAST + 1) - STEP_CENTER) * (2 * np.pi / STEPS_PER_REV)
 _LASER_ANGLES.flags.writeable = False
 _LASER_DX, _LASER_DY = np.cos(_LASER_ANGLES), np.sin(_LASER_ANGLES)
-_ORIGIN = np.zeros(2)
-#: above this many primitives the angular-interval caster beats the dense one (measured)
-_FAN_ABOVE = 10
 _URG_MAX = DETECTING_LENGTH_MAX_MM / 1000.0
 
 
@@ -149,9 +146,7 @@ def _true_scan(world: World) -> tuple[Array, NDArray[np.int64]]:
         segs = (g.segments - X[:2]) @ Rt
         circ = g.circles.copy()
         circ[:, :2] = (circ[:, :2] - X[:2]) @ Rt
-        if segs.shape[0] + circ.shape[0] > _FAN_ABOVE:
-            return ray_cast_fan(_LASER_ANGLES, _LASER_DX, _LASER_DY, _URG_MAX, segs, circ)
-        return ray_cast_dirs(_ORIGIN, _LASER_DX, _LASER_DY, _URG_MAX, segs, circ)
+        return ray_cast_fan(_LASER_ANGLES, _LASER_DX, _LASER_DY, _URG_MAX, segs, circ)
 
     return world.memo("laser", compute)
 
