@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from itertools import repeat
 from typing import Any
 
@@ -163,11 +164,27 @@ def laser_ranges(
     r = _true_scan(world)[0]
     if rng is None:
         return r.copy()
+    noisy = _add_noise(r, rng, cfg)
+    noisy[np.isnan(noisy)] = np.inf  # inf + (-inf) noise where nothing is hit
+    return noisy
+
+
+def _add_noise(r: Array, rng: np.random.Generator, cfg: LaserConfig) -> Array:
+    """URG noise on ranges (682,): σ = sigma_near below 1 m, sigma_far_frac · r beyond.
+
+    Always draws 682 normals (so a seed fixes the sequence); misses may come out nan.
+    """
     noise = rng.standard_normal(N_BEAMS)
-    sigma = np.where(r < 1.0, cfg.sigma_near, cfg.sigma_far_frac * r)
-    with np.errstate(invalid="ignore"):  # inf * 0 where nothing is hit: stays inf below
-        noisy = np.maximum(r + sigma * noise, 0.0)
-    return np.where(np.isfinite(r), noisy, np.inf)
+    with np.errstate(invalid="ignore"):
+        sigma = np.where(r < 1.0, cfg.sigma_near, cfg.sigma_far_frac * r)
+        return np.maximum(r + sigma * noise, 0.0)
+
+
+@lru_cache(maxsize=64)
+def _angle_mask(min_angle: float, max_angle: float) -> NDArray[np.bool_]:
+    m = (_LASER_ANGLES >= min_angle) & (_LASER_ANGLES <= max_angle)
+    m.flags.writeable = False
+    return m
 
 
 def laser_ranges_pymunk(world: World, max_range: float = DETECTING_LENGTH_MAX_MM / 1000.0) -> Array:
@@ -204,19 +221,18 @@ def laser_rows(
     come first, in step order; the rest are ``[0, 0, 0, 0]``.
     """
     cfg = config or _DEFAULT_LASER
-    r = laser_ranges(world, rng, cfg)
-    with np.errstate(invalid="ignore"):
-        length = np.where(np.isfinite(r), np.rint(r * 1000.0), -1.0).astype(np.int64)
-    ok = (
-        (_LASER_ANGLES >= cfg.min_angle)
-        & (_LASER_ANGLES <= cfg.max_angle)
-        & (length >= cfg.min_length_mm)
-        & (length <= cfg.max_length_mm)
-    )
-    L = length[ok]
+    r = _true_scan(world)[0]
+    if rng is not None:
+        r = _add_noise(r, rng, cfg)
+    with np.errstate(invalid="ignore"):  # nan/inf (no hit) fail every comparison
+        mm = np.rint(r * 1000.0)
+        ok = _angle_mask(cfg.min_angle, cfg.max_angle) & (mm >= cfg.min_length_mm)
+        ok &= mm <= cfg.max_length_mm
+    L = mm[ok]
     a = _LASER_ANGLES[ok]
     x = np.rint(L * _LASER_DX[ok]).astype(np.int64)
     y = np.rint(L * _LASER_DY[ok]).astype(np.int64)
+    L = L.astype(np.int64)
     rows = list(map(list, zip(L.tolist(), a.tolist(), x.tolist(), y.tolist(), strict=True)))
     rows.extend(map(list, repeat(_PAD, N_BEAMS - len(rows))))
     return rows
