@@ -184,11 +184,13 @@ class RunSettings:
     ----------
     v_scale, w_scale : factors on the commanded v and w (the commands run ~8 % fast)
     sigma_v, sigma_w : odometry noise densities, m/√s and rad/√s while moving (variance grows
-        with time: 1-s windows show 0.011 m along track and 0.04 rad in heading)
+        with time; 1-s windows show 0.011 m along track and 0.04 rad in heading — the heading
+        density is set 2x higher to cover the turn-rate scale errors, ±4 % per robot)
     sigma_v_rel, sigma_w_rel : extra speed-proportional noise (fraction of |v| and |w|)
     sigma_r0, sigma_r1 : range noise sd ``sigma_r0 + sigma_r1 · r`` (m): the residuals against
-        ground truth widen with range (≈ 0.05 m at 1 m to ≈ 0.2 m at 6 m)
-    sigma_b : bearing noise sd (rad)
+        ground truth widen with range (robust sd ≈ 0.05 m at 1 m to ≈ 0.2–0.3 m at 6 m, with
+        per-landmark biases up to 0.3 m on robots 3 and 4)
+    sigma_b : bearing noise sd (rad): robust sd 0.006–0.018 rad over the five robots
     slam : EKF-SLAM settings (χ² gate, tentative landmarks)
     snapshot_dt : the estimate is recorded for the ATE every ``snapshot_dt`` seconds
     """
@@ -196,12 +198,12 @@ class RunSettings:
     v_scale: float = 0.92
     w_scale: float = 1.0
     sigma_v: float = 0.012
-    sigma_w: float = 0.04
+    sigma_w: float = 0.08
     sigma_v_rel: float = 0.05
     sigma_w_rel: float = 0.05
-    sigma_r0: float = 0.03
-    sigma_r1: float = 0.04
-    sigma_b: float = 0.02
+    sigma_r0: float = 0.05
+    sigma_r1: float = 0.08
+    sigma_b: float = 0.0075
     slam: SLAMSettings = field(default_factory=SLAMSettings)
     snapshot_dt: float = 0.5
 
