@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from nao_teach.geometry import ray_cast, ray_cast_fan, ray_hits
+from nao_teach.geometry import ray_cast_fan, ray_hits
 
 from .world import World
 
@@ -323,8 +323,10 @@ def landmark_detections(
     """Marks of the landmarks the camera sees now, in ``LandmarkDetected``'s MarkInfo layout.
 
     A landmark is seen when it lies within ``max_range``, entirely inside the horizontal field of
-    view, its vertical centre inside the vertical one, and the ray to its centre hits it first
-    (not occluded). Obstacles are never reported.
+    view, its vertical centre inside the vertical one, and nothing on the ray to its centre rises
+    above the line of sight from the camera to the landmark's mid-height (not occluded; objects
+    lower than that line, seen over, do not hide it — as in :func:`render_image`). Obstacles are
+    never reported.
 
     Returns
     -------
@@ -356,13 +358,24 @@ def landmark_detections(
     if idx.size == 0:
         return []
     g = world.geometry()
-    _, hit = ray_cast(X[:2], X[2] + alpha[idx], cam.max_range + 1.0, g.segments, g.circles)
-    owners = g.owners
+    T = ray_hits(X[:2], X[2] + alpha[idx], g.segments, g.circles)  # (c, P) every hit
+    prim_lm = np.array([i if kind == "landmark" else -1 for kind, i in g.owners], dtype=np.int64)
+    prim_h = np.concatenate([g.seg_height, g.circ_height])
     out = []
-    for j, h in zip(idx.tolist(), hit.tolist(), strict=True):
+    for row, j in enumerate(idx.tolist()):
         lm = sc.landmarks[j]
-        if h < 0 or owners[h] != ("landmark", lm.id):
-            continue  # occluded
+        t_row = T[row]
+        own = prim_lm == lm.id
+        t_self = float(np.min(t_row[own])) if own.any() else math.inf
+        if not math.isfinite(t_self):
+            continue
+        # Occluded when something nearer on the centre ray rises above the line of sight from
+        # the camera to the landmark's mid-height (a low box does not hide a tall landmark).
+        front = (~own) & (t_row < t_self)
+        if front.any():
+            sight = cam.height + (lm.height / 2.0 - cam.height) * t_row[front] / float(d[j])
+            if np.any(prim_h[front] >= sight):
+                continue
         a, b, sx = float(alpha[j]), float(beta[j]), float(size[j])
         if rng is not None:
             n = rng.standard_normal(3)

@@ -222,10 +222,17 @@ def test_detection_occlusion_and_obstacles_never_marks():
     lm = _lm(2, 2.0, 0.0)
     w = _room(landmarks=[lm])
     assert len(S.landmark_detections(w)) == 1
-    w = _room(landmarks=[lm], obstacles=[{"shape": "circle", "center": [1.0, 0.0], "radius": 0.1}])
+    tall = {"shape": "circle", "center": [1.0, 0.0], "radius": 0.1, "height": 0.6}
+    w = _room(landmarks=[lm], obstacles=[tall])
     assert S.landmark_detections(w) == []  # hidden behind the obstacle
-    w = _room(landmarks=[lm], obstacles=[{"shape": "circle", "center": [1.0, 0.3], "radius": 0.1}])
+    w = _room(landmarks=[lm], obstacles=[{**tall, "center": [1.0, 0.3]}])
     assert len(S.landmark_detections(w)) == 1  # the obstacle is beside the line of sight
+    # a low obstacle is seen over: line of sight from 0.5 m to the mark's mid-height 0.225 m
+    # is at 0.3625 m above the obstacle at 1 m; a 0.3 m box does not hide it, a 0.4 m one does
+    for h, seen in [(0.3, True), (0.4, False)]:
+        ob = {"shape": "circle", "center": [1.0, 0.0], "radius": 0.1, "height": h}
+        w = _room(landmarks=[lm], obstacles=[ob])
+        assert bool(S.landmark_detections(w)) is seen, h
     w = _room(obstacles=[{"shape": "circle", "center": [1.5, 0.0], "radius": 0.1}])
     assert S.landmark_detections(w) == []
     w = _room(landmarks=[_lm(1, 2.0, 0.3), _lm(3, 1.0, -0.2)])
