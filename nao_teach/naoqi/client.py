@@ -25,7 +25,7 @@ from urllib.parse import urlsplit
 
 import numpy as np
 
-from nao_teach.naoqi.services import NAOqiError, SimSession
+from nao_teach.naoqi.services import LASER_KEY, NAOqiError, SimSession
 
 __all__ = [
     "connect",
@@ -229,6 +229,23 @@ class TcpService:
         return f"<{self._name} at {self._session.url}>"
 
 
+class _SimMemory(TcpService):
+    """ALMemory of ``nao-teach serve``: the laser rows travel as one typed buffer.
+
+    ``getData("Device/Laser/Value")`` returns exactly what the plain call returns (the same
+    ``[int, float, int, int]`` rows), fetched through ``NaoTeachSim.getLaserBuffer`` -- a
+    nested list through libqi's dynamic values costs ~20 ms, the buffer well under 1 ms.
+    """
+
+    def getData(self, *args: Any) -> Any:  # noqa: N802 (NAOqi's name)
+        if len(args) == 1 and args[0] == LASER_KEY:
+            buf = self._session.service("NaoTeachSim").getLaserBuffer()
+            a = np.frombuffer(bytes(buf), dtype="<f8").reshape(-1, 4)
+            ints = a[:, [0, 2, 3]].astype(np.int64).tolist()
+            return [[r[0], ang, r[1], r[2]] for r, ang in zip(ints, a[:, 1].tolist(), strict=True)]
+        return self.__getattr__("getData")(*args)
+
+
 class TcpSession:
     """A thin wrapper over ``qi.Session`` with the :class:`SimSession` interface.
 
@@ -239,6 +256,8 @@ class TcpSession:
     call_timeout : timeout of an ordinary call [s]
     motion_timeout : timeout of a blocking motion call (``moveTo``, ``goToPosture`` ...) [s];
         on timeout the walk is stopped (best effort) and :class:`NAOqiTimeout` raised
+    fast_laser : on ``nao-teach serve``, read ``Device/Laser/Value`` through the typed buffer
+        (same rows, ~30x faster); a real NAO always gets the plain ``getData``
 
     ``sleep`` waits in wall time (divided by the server's speed-up when it is ``nao-teach
     serve --speed X``, so ``sleep(1)`` is one second of robot time either way); ``time()`` is
@@ -253,6 +272,7 @@ class TcpSession:
         timeout: float = 5.0,
         call_timeout: float = 10.0,
         motion_timeout: float = 180.0,
+        fast_laser: bool = True,
     ) -> None:
         for name, v in (
             ("timeout", timeout),
@@ -288,12 +308,16 @@ class TcpSession:
                 f"cannot connect to NAOqi at {self.url}: {err}; {_CHECKLIST}"
             )
         self._t0 = time.monotonic()
+        self._fast_laser = False
         names = self.services()
         self._simulated = "NaoTeachSim" in names
         self._speed = 1.0
+        self._lockstep = False  # `nao-teach serve --lockstep`: time moves when we sleep
         if self._simulated:
             speed = float(self.service("NaoTeachSim").getSpeed())
+            self._lockstep = speed <= 0
             self._speed = speed if speed > 0 else 1.0
+            self._fast_laser = fast_laser
 
     # -- errors ----------------------------------------------------------------------------
 
@@ -339,7 +363,8 @@ class TcpSession:
                 f"service({name!r}): not offered by {self.url} ({msg}); a NAO without the laser "
                 f"head has no ALLaser"
             )
-        svc = TcpService(self, name, fut.value())
+        cls = _SimMemory if (name == "ALMemory" and self._fast_laser) else TcpService
+        svc = cls(self, name, fut.value())
         with self._lock:
             self._services[name] = svc
         return svc
@@ -361,10 +386,17 @@ class TcpSession:
         return self._simulated
 
     def sleep(self, dt: float) -> None:
-        """Wait ``dt`` seconds of robot time (wall time on a NAO; / speed on the simulator)."""
+        """Wait ``dt`` seconds of robot time.
+
+        Wall time on a NAO; ``dt / speed`` on ``nao-teach serve --speed X``; on ``nao-teach
+        serve --lockstep`` it advances the simulated clock by ``dt`` (``NaoTeachSim.step``).
+        """
         if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt >= 0):
             raise NAOqiError(f"sleep: duration must be a finite number >= 0, got {dt!r}")
-        time.sleep(dt / self._speed)
+        if self._lockstep:
+            self.service("NaoTeachSim").step(float(dt))
+        else:
+            time.sleep(dt / self._speed)
 
     def time(self) -> float:
         """Seconds: the simulated clock on the simulator, wall time since connect on a NAO."""

@@ -131,6 +131,9 @@ class SimServer:
     scenario, seed : as for :class:`~nao_teach.naoqi.services.SimBackend`
     host, port : where to listen (port 0 = a free port; see :attr:`url`)
     speed : simulated seconds per wall-clock second
+    lockstep : no clock thread: simulated time advances only inside blocking calls and
+        ``NaoTeachSim.step(dt)`` (what ``TcpSession.sleep`` sends then) -- fast and
+        deterministic, for tests
     """
 
     def __init__(
@@ -141,9 +144,11 @@ class SimServer:
         port: int = 9559,
         speed: float = 1.0,
         seed: int | None = None,
+        lockstep: bool = False,
     ) -> None:
         self.qi = _import_qi()
-        self.backend = SimBackend(scenario, seed=seed, realtime=True, speed=speed)
+        self.lockstep = bool(lockstep)
+        self.backend = SimBackend(scenario, seed=seed, realtime=not lockstep, speed=speed)
         self.host, self.port = host, int(port)
         self.session: Any = None
         self.url = ""
@@ -163,7 +168,8 @@ class SimServer:
         for name, svc in make_services(self.backend).items():
             self._ids.append(self.session.registerService(name, _adapter(name, svc, qi)))
         self.url = self._bound_url()
-        self.backend.start()
+        if not self.lockstep:
+            self.backend.start()
         return self.url
 
     def _bound_url(self) -> str:
@@ -203,6 +209,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--port", type=int, default=9559, help="port (0 = any free port)")
     ap.add_argument("--speed", type=float, default=1.0, help="simulated s per wall s (default 1)")
     ap.add_argument("--seed", type=int, default=None, help="seed of every random draw")
+    ap.add_argument(
+        "--lockstep",
+        action="store_true",
+        help="no real-time clock: time advances only in blocking calls and NaoTeachSim.step "
+        "(nao_teach's tcp sessions step it in sleep()); fast and deterministic, for tests",
+    )
     args = ap.parse_args(argv)
     os.environ.setdefault("QI_LOG_LEVEL", "error")
     if not 0 <= args.port <= 65535:
@@ -227,7 +239,12 @@ def main(argv: list[str] | None = None) -> int:
             from nao_teach.sim.world import ScenarioError
 
             server = SimServer(
-                args.scenario, host=args.host, port=args.port, speed=args.speed, seed=args.seed
+                args.scenario,
+                host=args.host,
+                port=args.port,
+                speed=args.speed,
+                seed=args.seed,
+                lockstep=args.lockstep,
             )
             url = server.start()
         except (ScenarioError, OSError, ValueError, NAOqiError, ImportError) as exc:
@@ -235,8 +252,8 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         print(f"listening on {url}", flush=True)
         print(
-            f"nao-teach serve: scenario {server.backend.scenario.name}, speed {args.speed}x, "
-            f"Ctrl-C to stop",
+            f"nao-teach serve: scenario {server.backend.scenario.name}, "
+            f"{'lockstep' if args.lockstep else f'speed {args.speed}x'}, Ctrl-C to stop",
             file=sys.stderr,
             flush=True,
         )
