@@ -138,6 +138,18 @@ def _state(x: ArrayLike, P: ArrayLike) -> tuple[Array, Array]:
     n_landmarks(x)
     if P.shape != (x.size, x.size):
         raise ValueError(f"P: expected shape ({x.size}, {x.size}), got {P.shape}")
+    # cheap O(n²) guards (a full PD test would cost more than the update): a sum is NaN/inf
+    # if any entry is; a covariance has a non-negative diagonal and is symmetric
+    with np.errstate(invalid="ignore", over="ignore"):  # inf − inf: we report it ourselves
+        sx, sP = float(x.sum()), float(P.sum())
+    if not math.isfinite(sx):
+        raise ValueError("x: contains NaN or inf")
+    if not math.isfinite(sP):
+        raise ValueError("P: contains NaN or inf")
+    if P.diagonal().min() < 0.0:
+        raise ValueError(f"P: not a covariance (negative variance {P.diagonal().min():.3g})")
+    if P[0, 1] != P[1, 0] and abs(P[0, 1] - P[1, 0]) > 1e-9 * abs(P[0, 0] + P[1, 1]):
+        raise ValueError("P: not symmetric")
     return x, P
 
 

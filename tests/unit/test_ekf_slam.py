@@ -328,6 +328,25 @@ def test_functional_unknown_landmark_index_raises():
         es.observe(x, -1)
 
 
+@pytest.mark.parametrize(
+    "bad, match",
+    [
+        (lambda x, P: (x * np.nan, P), "x: contains NaN"),
+        (lambda x, P: (x, P * np.inf), "P: contains NaN"),
+        (lambda x, P: (x, P - 2 * np.diag(np.diag(P))), "negative variance"),
+        (lambda x, P: (x[:4], P[:4, :4]), "3 \\+ 2L"),
+    ],
+)
+def test_functional_core_rejects_corrupt_state(bad, match):
+    rng = np.random.default_rng(12)
+    x, P = _state(rng, L=2)
+    xb, Pb = bad(x, P)
+    with pytest.raises(ValueError, match=match):
+        es.update(xb, Pb, [1.0, 0.0], 0, R0)
+    with pytest.raises(ValueError, match=match):
+        es.predict_odometry(xb, Pb, [0.1, 0.0, 0.0], np.eye(3) * 1e-4)
+
+
 def test_unknown_id_rejected_when_map_is_fixed():
     f = es.EKFSLAM(
         [0.0, 0.0, 0.0],
