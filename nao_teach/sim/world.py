@@ -174,7 +174,7 @@ class Obstacle:
     mass: float = DEFAULT_OBSTACLE_MASS
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Scenario:
     """A parsed, checked scenario (DESIGN.md §5). Metres and radians in W.
 
@@ -188,6 +188,9 @@ class Scenario:
     goal : (3,) goal pose
     waypoints : (K, 2) or None
     source : where it came from (file name, path or ``"<dict>"``), used in error messages
+
+    The arrays are read-only (a scenario is shared by everything built from it); compare
+    scenarios with :meth:`to_dict`.
     """
 
     name: str
@@ -259,15 +262,12 @@ def _fail(src: str, where: str, msg: str) -> ScenarioError:
 
 
 def _get(d: Mapping, key: str, src: str, where: str, default: Any = ...) -> Any:
-    if key not in d:
-        if default is ...:
-            return _raise(_fail(src, f"{where}{key}" if where else key, "missing field"))
-        return default
-    return d[key]
-
-
-def _raise(e: Exception) -> Any:
-    raise e
+    """``d[key]``; a missing key is an error naming ``where + key`` unless a default is given."""
+    if key in d:
+        return d[key]
+    if default is ...:
+        raise _fail(src, f"{where}{key}", "missing field")
+    return default
 
 
 def _number(v: Any, src: str, where: str, *, positive: bool = False) -> float:
@@ -412,6 +412,8 @@ def _parse(d: Any, src: str) -> Scenario:
                 f"robot footprint (radius {ROBOT_RADIUS} m) at {start[:2].tolist()} "
                 f"overlaps walls[{i}]",
             )
+    for arr in (walls_arr, start, goal) + (() if waypoints is None else (waypoints,)):
+        arr.flags.writeable = False
     return Scenario(
         name=name,
         walls=walls_arr,
@@ -633,6 +635,9 @@ class World:
             h.separate = self._on_separate
 
         self._static_geometry = self._build_static_geometry()
+        g = self._static_geometry
+        for arr in (g.segments, g.circles, g.seg_color, g.circ_color, g.seg_height, g.circ_height):
+            arr.flags.writeable = False  # shared by every geometry() call: read-only
         self._movable = [
             (i, ob, body)
             for i, (ob, body) in enumerate(zip(sc.obstacles, self._obstacle_bodies, strict=True))
