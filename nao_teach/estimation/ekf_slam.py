@@ -210,10 +210,26 @@ def predict_odometry(
     x, P : predicted; ``P_rr = F_x P_rr F_xᵀ + F_u Q F_uᵀ``, ``P_rm = F_x P_rm``.
     """
     x, P = _state(x, P)
-    d = _vec(delta_R, "delta_R", 3)
+    dx, dy, dth = _vec(delta_R, "delta_R", 3).tolist()
     Q = _cov(Q, "Q", 3)
-    F_x, F_u = jacobians_odometry(x[:3], d)
-    return _predict_robot_block(x, P, motion_odometry(x[:3], d), F_x, F_u @ Q @ F_u.T)
+    # the same as jacobians_odometry / motion_odometry, in scalars (this runs every step)
+    th = float(x[2])
+    c, s = math.cos(th), math.sin(th)
+    x_new = x.copy()
+    x_new[0] += c * dx - s * dy
+    x_new[1] += s * dx + c * dy
+    x_new[2] = _wrap(th + dth)
+    f02, f12 = -s * dx - c * dy, c * dx - s * dy  # F_x = I + these in column 2
+    F_u = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    Q_W = F_u @ Q @ F_u.T
+    P_new = P.copy()
+    P_new[0] += f02 * P[2]
+    P_new[1] += f12 * P[2]
+    P_new[:, 0] += f02 * P_new[:, 2]
+    P_new[:, 1] += f12 * P_new[:, 2]
+    Prr = P_new[:3, :3] + Q_W
+    P_new[:3, :3] = 0.5 * (Prr + Prr.T)  # summation order differs by a rounding between sides
+    return x_new, P_new
 
 
 def _sinc_cosc(a: float) -> tuple[float, float, float, float]:

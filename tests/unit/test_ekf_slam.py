@@ -407,3 +407,18 @@ def test_unknown_association_builds_the_map():
     assert est.shape == (3, 2)
     np.testing.assert_allclose(est, ref, atol=0.1)
     assert f.initialised == 3 and f.updates >= 6
+
+
+def test_class_predictions_match_the_functional_core():
+    rng = np.random.default_rng(13)
+    v, w = rng.uniform(0, 0.1, 25), rng.uniform(-0.5, 0.5, 25)
+    dt = np.full(25, 0.01)
+    M = np.diag([1e-3, 4e-3])
+    a = es.EKFSLAM([1.0, 2.0, 3.0], np.eye(3) * 1e-4)
+    b = es.EKFSLAM([1.0, 2.0, 3.0], np.eye(3) * 1e-4)
+    for k in range(25):
+        a.predict_velocity(v[k], w[k], dt[k], M)
+    b.predict_preintegrated(v, w, dt, M)
+    np.testing.assert_allclose(b.pose, a.pose, atol=1e-12)
+    np.testing.assert_allclose(b.pose_cov, a.pose_cov, atol=1e-12)
+    assert -np.pi <= a.pose[2] < np.pi  # wrapped (3.0 + ~0 rad turned stays near π)
