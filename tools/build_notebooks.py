@@ -461,9 +461,412 @@ va.show(va.animate_run("aisl_lab_no_obstacle", run["truth"], odom_poses=run["odo
     ]
 
 
+# =============================================================================== 02 laser / k-means
+def nb_02() -> list:
+    return [
+        md(
+            r"""
+# 02 · The laser and k-means: from beams to objects
+
+**Objectives**
+
+* read NAO's laser head (Hokuyo URG-04LX) through `Device/Laser/Value` and know its row layout;
+* turn rows into points in the robot frame — **exercise 02.1**;
+* run k-means (paper eqs. 7–8) step by step — **exercises 02.2–02.4**;
+* choose k; run it on real scans of the Intel Research Lab.
+"""
+        ),
+        setup("ex02_kmeans"),
+        md(
+            r"""
+## The URG-04LX on NAO
+
+Range 0.02–4 m (5.6 m max), 240° in 682 steps, 100 ms a scan (paper Table 1). NAOqi publishes a
+scan as `ALMemory.getData("Device/Laser/Value")`: rows `[length_mm, angle_rad, x_mm, y_mm]`, the
+angle of step $i$ being $(i-384)\cdot 2\pi/1024$ for $i = 44 \dots 725$; rows that pass the
+filters (`setOpeningAngle`, `setDetectingLength`) are packed first, the rest are
+`[0, 0, 0, 0]`. The paper uses 20–1500 mm and −90°…90° (Table 3); here we narrow the opening
+to ±46° so that the walls stay out of the way of the three objects ahead.
+"""
+        ),
+        code(
+            """
+session = nao_teach.connect("sim://aisl_lab", seed=0)
+motion, memory = session.service("ALMotion"), session.service("ALMemory")
+laser, sim = session.service("ALLaser"), session.service("NaoTeachSim")
+motion.moveTo(0.9, 0.0, 0.0)
+laser.setOpeningAngle(-0.8, 0.8)
+laser.setDetectingLength(20, 1500)
+session.sleep(0.2)
+rows = memory.getData("Device/Laser/Value")
+print(len(rows), "rows; the first ones:", rows[:2], "... the last:", rows[-1])
+X = np.array(sim.getTruePose())
+fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
+vp.plot_laser_rows(a1, rows)
+vw.world_axes("aisl_lab", ax=a2)
+vw.draw_world(a2, "aisl_lab")
+vw.draw_scan(a2, X, rows, beams=True)
+vw.draw_robot(a2, X)
+plt.show()
+"""
+        ),
+        md(
+            r"""
+### Your turn — exercise 02.1: `laser_rows_to_points(rows)`
+
+Keep the rows whose length is positive and return their `[x, y]` in metres.
+"""
+        ),
+        code(
+            """
+from nao_teach.perception import kmeans as km
+
+points = vwid.try_student(ex.laser_rows_to_points, rows, fallback=vw.scan_points)
+print(points.shape, "points in R [m]")
+"""
+        ),
+        md(
+            r"""
+## k-means, paper eqs. 7–8
+
+Start from $k$ means $m_1 \dots m_k$, then repeat until no point changes cluster:
+
+$$
+S_i = \{\, x_p : \lVert x_p - m_i \rVert \le \lVert x_p - m_j \rVert \;\; \forall j \,\}
+\qquad \text{(7, assignment)}
+$$
+
+$$
+m_i = \frac{1}{|S_i|} \sum_{x_j \in S_i} x_j \qquad \text{(8, update)}
+$$
+
+### Your turn — exercises 02.2–02.4: `assign`, `update_means`, `kmeans`
+
+Below, your `assign` and `update_means` run one round at a time from a deliberately poor start
+(three neighbouring beams of one object). Lloyd's rounds only go downhill: from a poor start they
+can stop with two means in one object and one mean for two — the reason `kmeans` starts with
+k-means++ (first mean at random, each next one far from those chosen).
+"""
+        ),
+        code(
+            """
+assign = vwid.attempt(ex.assign, km.assign_to_nearest_mean)
+update = vwid.attempt(ex.update_means, lambda p, lab, k, rng: km.update_means(p, lab, k)[0])
+rng = np.random.default_rng(1)
+means = points[:3].copy()  # three neighbouring beams: a poor start
+fig, axes = plt.subplots(1, 4, figsize=(14, 3.4), sharex=True, sharey=True)
+for it, ax in enumerate(axes):
+    labels = assign(points, means)
+    vp.plot_clusters(ax, points, labels, means)
+    ax.set_title(f"round {it}: assign (eq. 7)")
+    means = update(points, labels, 3, rng)
+plt.show()
+"""
+        ),
+        md(
+            r"""
+### Try it: k and the seed
+
+Your `kmeans(points, k, rng)` (a k-means++ start, then eqs. 7–8). Which k gives one cluster per
+object?
+"""
+        ),
+        code(
+            """
+kmeans = vwid.attempt(ex.kmeans, vwid.reference_kmeans)
+vwid.interactive_plot(
+    lambda ax, k, seed: vp.plot_clusters(
+        ax, points, *kmeans(points, k, np.random.default_rng(seed))[::-1],
+    ),
+    k=vwid.int_slider(3, 1, 7, 1, "k"),
+    seed=vwid.int_slider(0, 0, 20, 1, "seed"),
+)
+"""
+        ),
+        md(
+            r"""
+## Choosing k
+
+The camera counts the objects it sees (notebook 03); without it, the **silhouette** score
+$s = (b-a)/\max(a, b)$ — $a$ the mean distance to the own cluster, $b$ to the nearest other —
+is largest for the k that splits the points into compact, well separated groups.
+"""
+        ),
+        code(
+            """
+ks = list(range(2, 7))
+scores = [
+    km.silhouette_score(points, kmeans(points, k, np.random.default_rng(0))[1]) for k in ks
+]
+fig, ax = plt.subplots(figsize=(4.5, 3))
+ax.plot(ks, scores, "o-")
+ax.set_xlabel("k")
+ax.set_ylabel("mean silhouette")
+best = ks[int(np.argmax(scores))]
+ax.set_title(f"best k = {best}; km.choose_k says {km.choose_k(points, random_state=0)}")
+plt.show()
+"""
+        ),
+        md(
+            r"""
+## Real scans: the Intel Research Lab
+
+910 scans of a real office (CARMEN log, 180 beams over 180°, metres; ≥ 80 m means no return).
+k-means does not know walls from objects: on a real room it cuts walls into pieces — one more
+reason why the paper lets the *camera* say which clusters are landmarks.
+"""
+        ),
+        code(
+            """
+import gzip
+
+from nao_teach.datasets import data_dir
+
+intel = data_dir() / "IntelResearchLab" / "intel-corrected.log.gz"
+if intel.exists():
+    with gzip.open(intel, "rt") as f:
+        flaser = [line.split() for line in f if line.startswith("FLASER")]
+    scan = np.array([float(v) for v in flaser[100][2:182]])
+    angles = np.deg2rad(np.arange(-90, 90))
+    keep = scan < 5.0
+    real = np.column_stack([scan * np.cos(angles), scan * np.sin(angles)])[keep]
+    k_real = km.choose_k(real, range(2, 9), random_state=0)
+    means, labels = kmeans(real, k_real, np.random.default_rng(0))
+    fig, ax = plt.subplots(figsize=(5, 5))
+    vp.plot_clusters(ax, real, labels, means)
+    ax.plot(0, 0, "k^", ms=10)
+    ax.set_title(f"Intel lab scan 100 ({len(flaser)} scans in the log): k = {k_real}")
+    plt.show()
+else:
+    print(f"The Intel Research Lab log is not here ({intel}); skipping the real scans.")
+"""
+        ),
+        md(
+            r"""
+## Beside scikit-learn
+
+The package's `KMeans` (and yours) should reach the same inertia — the sum of squared
+distances of the points to their means — as scikit-learn's on the same points.
+"""
+        ),
+        code(
+            """
+means, labels = kmeans(points, 3, np.random.default_rng(0))
+mine = float(((points - means[labels]) ** 2).sum())
+try:
+    from sklearn.cluster import KMeans as SkKMeans
+
+    sk = SkKMeans(3, n_init=10, random_state=0).fit(points)
+    print(f"inertia: yours {mine:.5f}  scikit-learn {sk.inertia_:.5f}")
+except ImportError:
+    print(f"inertia: yours {mine:.5f} (scikit-learn is not installed)")
+"""
+        ),
+        *grade("ex02"),
+    ]
+
+
+# =============================================================================== 04 kalman
+def nb_04() -> list:
+    return [
+        md(
+            r"""
+# 04 · Kalman filters: 1-D, 2-D, then the EKF
+
+**Objectives**
+
+* write the Kalman filter's prediction and correction (paper eqs. 2–6) — **exercise 04**;
+* see what Q (process noise) and R (measurement noise) do;
+* run the same filter beside filterpy's and get the same numbers;
+* turn it into an EKF by linearising a non-linear measurement.
+
+Names as in filterpy: **Q is process noise, R is measurement noise** (Probabilistic Robotics
+swaps the letters).
+"""
+        ),
+        setup("ex04_kalman"),
+        md(
+            r"""
+## The filter
+
+Prediction through $x' = F x$ with process noise $Q$ (eq. 2) and correction with $z = H x + v$,
+$v \sim \mathcal N(0, R)$ (eqs. 3–6):
+
+$$
+P' = F P F^\top + Q \quad (2) \qquad
+\nu = z - H x,\;\; Z = H P H^\top + R \quad (3) \qquad
+K = P H^\top Z^{-1} \quad (4)
+$$
+
+$$
+x' = x + K \nu \quad (5) \qquad P' = P - K Z K^\top \quad (6)
+$$
+
+The paper prints eq. 4 without the inverse — it must be $K = P H^\top Z^{-1}$.
+
+### Your turn — exercise 04: `kf_predict(x, P, F, Q)` and `kf_update(x, P, z, H, R)`
+"""
+        ),
+        code(
+            """
+from nao_teach.estimation import ekf
+
+kf_predict = vwid.attempt(ex.kf_predict, lambda x, P, F, Q: ekf.predict(x, P, F @ x, F, Q))
+kf_update = vwid.attempt(ex.kf_update, lambda x, P, z, H, R: ekf.update(x, P, z, H @ x, H, R)[:2])
+"""
+        ),
+        md(
+            r"""
+## 1-D: NAO walking down a corridor
+
+State $[s, v]$ (position, speed), constant-velocity model with period $T$; the laser measures the
+position with $\sigma = 5$ cm.
+"""
+        ),
+        code(
+            """
+T, n = 0.1, 100 if FAST else 300
+F = np.array([[1.0, T], [0.0, 1.0]])
+H = np.array([[1.0, 0.0]])
+rng = np.random.default_rng(4)
+t = np.arange(n) * T
+truth = 0.08 * t + 0.05 * np.sin(0.5 * t)  # a NAO never walks at exactly constant speed
+zs = truth + 0.05 * rng.standard_normal(n)
+q = 0.01
+Q = q**2 * np.array([[T**3 / 3, T**2 / 2], [T**2 / 2, T]])
+R = np.array([[0.05**2]])
+x, P = np.array([0.0, 0.0]), np.diag([1.0, 1.0])
+xs, Ps = [], []
+for z in zs:
+    x, P = kf_predict(x, P, F, Q)
+    x, P = kf_update(x, P, np.array([z]), H, R)
+    xs.append(x)
+    Ps.append(P)
+xs, Ps = np.array(xs), np.array(Ps)
+fig, ax = plt.subplots(figsize=(7, 3.5))
+vp.plot_kalman_1d(ax, t, truth, zs, xs[:, 0], Ps[:, 0, 0])
+ax.set_ylabel("position [m]")
+plt.show()
+"""
+        ),
+        md(
+            r"""
+### Beside filterpy
+
+filterpy's `KalmanFilter` on the same data gives the same estimates (to rounding) — if your
+functions are right.
+"""
+        ),
+        code(
+            """
+from filterpy.kalman import KalmanFilter
+
+fk = KalmanFilter(dim_x=2, dim_z=1)
+fk.x, fk.P, fk.F, fk.H, fk.Q, fk.R = np.array([0.0, 0.0]), np.diag([1.0, 1.0]), F, H, Q, R
+ref = []
+for z in zs:
+    fk.predict()
+    fk.update(np.array([z]))
+    ref.append(fk.x.copy())
+print(f"largest difference to filterpy: {np.abs(np.array(ref) - xs).max():.2e}")
+"""
+        ),
+        md(
+            r"""
+### Try it: Q against R
+
+A large $Q$ says "the model is poor, trust the measurements"; a large $R$ the opposite.
+"""
+        ),
+        code(
+            """
+vwid.interactive_plot(
+    lambda ax, log_q, log_r: vp.plot_kalman_1d(
+        ax, t, truth, zs,
+        *vwid.run_kalman(kf_predict, kf_update, zs, F, H,
+                         10**log_q * np.array([[T**3 / 3, T**2 / 2], [T**2 / 2, T]]),
+                         np.array([[10**log_r]]), np.zeros(2), np.eye(2), component=0),
+    ),
+    figsize=(7, 3.5),
+    log_q=vwid.float_slider(-4.0, -8.0, 0.0, 0.5, "log10 q²"),
+    log_r=vwid.float_slider(np.log10(0.05**2), -6.0, 0.0, 0.25, "log10 R"),
+)
+"""
+        ),
+        md(
+            r"""
+## 2-D: tracking a walking NAO from above
+
+State $[x, y, v_x, v_y]$, position measured with 10 cm noise. The 2σ covariance ellipses
+(axes $2\sqrt{\lambda_i}$ of $P_{xy}$) shrink as measurements arrive.
+"""
+        ),
+        code(
+            """
+m = 40 if FAST else 80
+F2 = np.block([[np.eye(2), T * 5 * np.eye(2)], [np.zeros((2, 2)), np.eye(2)]])
+H2 = np.hstack([np.eye(2), np.zeros((2, 2))])
+Q2 = np.diag([1e-4, 1e-4, 1e-4, 1e-4])
+R2 = 0.1**2 * np.eye(2)
+path = np.column_stack([np.linspace(0, 3, m), 0.4 * np.sin(np.linspace(0, 3, m))])
+meas = path + 0.1 * rng.standard_normal(path.shape)
+x, P = np.array([0.0, 0.0, 0.0, 0.0]), np.diag([0.5, 0.5, 0.1, 0.1])
+est, covs = [], []
+for z in meas:
+    x, P = kf_predict(x, P, F2, Q2)
+    x, P = kf_update(x, P, z, H2, R2)
+    est.append(x[:2])
+    covs.append(P[:2, :2])
+fig, ax = plt.subplots(figsize=(7, 3.5))
+ax.plot(path[:, 0], path[:, 1], "k-", label="truth")
+ax.plot(meas[:, 0], meas[:, 1], ".", color="0.6", label="measurements")
+vp.plot_trajectory(ax, np.array(est), covs=np.array(covs), every=8, label="Kalman filter")
+ax.set_aspect("equal")
+ax.legend(fontsize=8)
+plt.show()
+"""
+        ),
+        md(
+            r"""
+## The EKF: linearise, then the same equations
+
+*Ranges* to two landmarks $m_1, m_2$ are not linear in the position:
+$h_i(x) = \lVert p - m_i \rVert$. The
+extended Kalman filter uses the Jacobian $H = \partial h / \partial x$ at the current estimate,
+and the innovation $\nu = z - h(\hat x)$ instead of $z - H\hat x$. With your linear `kf_update`
+that is one line: feed it $z - h(\hat x) + H \hat x$. filterpy's `ExtendedKalmanFilter` agrees.
+"""
+        ),
+        code(
+            """
+from filterpy.kalman import ExtendedKalmanFilter
+
+marks = np.array([[2.0, 1.0], [1.0, -1.0]])
+h = lambda x: np.hypot(*(x[:2] - marks).T)
+H_of = lambda x: np.hstack([(x[:2] - marks) / h(x)[:, None], np.zeros((2, 2))])
+R_r = 0.02**2 * np.eye(2)
+x, P = np.array([0.2, -0.3, 0.0, 0.0]), np.diag([0.3, 0.3, 0.1, 0.1])
+fe = ExtendedKalmanFilter(dim_x=4, dim_z=2)
+fe.x, fe.P, fe.F, fe.Q, fe.R = x.copy(), P.copy(), F2, Q2, R_r
+for p in path[:20]:
+    z = h(np.r_[p, 0, 0]) + 0.02 * rng.standard_normal(2)
+    x, P = kf_predict(x, P, F2, Q2)
+    x, P = kf_update(x, P, z - h(x) + H_of(x) @ x, H_of(x), R_r)
+    fe.predict()
+    fe.update(z, HJacobian=H_of, Hx=h)
+print(f"after 20 range updates: yours {np.round(x[:2], 4)}  filterpy {np.round(fe.x[:2], 4)}"
+      f"  truth {np.round(path[19], 4)}")
+"""
+        ),
+        *grade("ex04"),
+    ]
+
+
 NOTEBOOKS = {
     "00_welcome": nb_00,
     "01_motion_and_odometry": nb_01,
+    "02_laser_and_kmeans": nb_02,
+    "04_kalman_basics": nb_04,
 }
 
 

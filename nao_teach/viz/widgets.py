@@ -304,3 +304,48 @@ def open_loop_explorer(
         slip=float_slider(0.008, 0.0, 0.04, 0.002, "slip [m/√s]"),
         seed=int_slider(0, 0, 20, 1, "seed"),
     )
+
+
+# ----------------------------------------------------------------------------- reference adapters
+def reference_kmeans(points: Any, k: int, rng: Any, max_iter: int = 100) -> tuple:
+    """The package's k-means in exercise 02's signature: ``(means (k, 2), labels (N,))``.
+
+    The fallback the notebooks use while ``ex02_kmeans.kmeans`` is not written yet.
+    """
+    from nao_teach.perception.kmeans import KMeans
+
+    fit = KMeans(int(k), max_iter=max_iter, random_state=rng).fit(points)
+    return fit.cluster_centers_, fit.labels_
+
+
+def run_kalman(
+    predict: Callable,
+    update: Callable,
+    zs: Any,
+    F: Any,
+    H: Any,
+    Q: Any,
+    R: Any,
+    x0: Any,
+    P0: Any,
+    *,
+    component: int | None = None,
+) -> tuple:
+    """Run ``predict(x, P, F, Q)`` then ``update(x, P, z, H, R)`` over the measurements ``zs``.
+
+    Returns ``(xs (N, n), Ps (N, n, n))``, or with ``component=i`` the estimate ``xs[:, i]`` and
+    its variance ``Ps[:, i, i]`` (what :func:`nao_teach.viz.plots.plot_kalman_1d` takes).
+    """
+    import numpy as np
+
+    x, P = np.asarray(x0, dtype=float), np.asarray(P0, dtype=float)
+    xs, Ps = [], []
+    for z in np.asarray(zs, dtype=float):
+        x, P = predict(x, P, F, Q)
+        x, P = update(x, P, np.atleast_1d(z), H, R)
+        xs.append(x)
+        Ps.append(P)
+    xs, Ps = np.array(xs), np.array(Ps)
+    if component is None:
+        return xs, Ps
+    return xs[:, component], Ps[:, component, component]
