@@ -6,7 +6,8 @@
   ``Device/Laser/Value`` rows (noise, filters, packing) against the same peer.
 * 120 s of simulated walking on ``aisl_lab`` driving World/SimNao/sensors directly: a moveTo
   towards the goal, then walking on and turning, with laser rows and sonar at 10 Hz and camera
-  detections at 5 Hz. Speed-up against real time (goal ≥ 200×) and peak memory
+  detections at 5 Hz. Speed-up against real time (goal ≥ 200×; by wall-clock time and, as a
+  load-insensitive check, by the process's CPU time) and peak memory
   (tracemalloc for Python allocations during the run; ru_maxrss for the whole process;
   goal < 300 MB).
 """
@@ -98,13 +99,15 @@ def walk_120s(seed: int = 0, duration: float = 120.0) -> World:
 
 def bench_walk(quick: bool) -> list[Result]:
     reps = 1 if quick else 5
-    times = []
+    times, cpu = [], []
     for r in range(reps):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         w = walk_120s(seed=r)
         times.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
     wall = float(np.median(times))
     speed = w.time / wall
+    cpu_t = float(np.median(cpu))
     tracemalloc.start()
     walk_120s(seed=0)
     _, peak = tracemalloc.get_traced_memory()
@@ -121,6 +124,16 @@ def bench_walk(quick: bool) -> list[Result]:
             goal=">= 200x real time",
             met=speed >= 200,
             note="laser+sonar 10 Hz, camera 5 Hz; World/SimNao/sensors directly",
+        ),
+        Result(
+            name="sim.walk_120s_cpu_time[aisl_lab]",
+            value=cpu_t,
+            peer="real time",
+            peer_value=w.time,
+            ratio=w.time / cpu_t,
+            goal=">= 200x real time",
+            met=w.time / cpu_t >= 200,
+            note="process CPU time: the same run, insensitive to other load on the machine",
         ),
         Result(
             name="sim.walk_120s_peak_python_alloc",

@@ -635,9 +635,9 @@ class World:
             h.separate = self._on_separate
 
         self._static_geometry = self._build_static_geometry()
-        g = self._static_geometry
-        for arr in (g.segments, g.circles, g.seg_color, g.circ_color, g.seg_height, g.circ_height):
-            arr.flags.writeable = False  # shared by every geometry() call: read-only
+        for name in ("segments", "circles", "seg_color", "circ_color", "seg_height", "circ_height"):
+            # shared by every geometry() call: read-only
+            getattr(self._static_geometry, name).flags.writeable = False
         self._movable = [
             (i, ob, body)
             for i, (ob, body) in enumerate(zip(sc.obstacles, self._obstacle_bodies, strict=True))
@@ -797,11 +797,15 @@ class World:
     def geometry(self) -> Geometry:
         """All outlines except the robot, with movable obstacles where they are now.
 
-        Static outlines are computed once; only movable obstacles are re-read from pymunk.
+        Static outlines are computed once; movable obstacles are re-read from pymunk once per
+        instant (:meth:`memo`). The arrays are read-only.
         """
-        g = self._static_geometry
         if not self._movable:
-            return g
+            return self._static_geometry
+        return self.memo("geometry", self._build_geometry)
+
+    def _build_geometry(self) -> Geometry:
+        g = self._static_geometry
         segs, so, scol, sh = [g.segments], list(g.seg_owner), [g.seg_color], [g.seg_height]
         circ, co, ccol, ch = [g.circles], list(g.circ_owner), [g.circ_color], [g.circ_height]
         for i, ob, body in self._movable:
@@ -819,7 +823,7 @@ class World:
                 so += [("obstacle", i)] * 4
                 scol.append(np.repeat(col, 4, axis=0))
                 sh.append(np.full(4, ob.height))
-        return Geometry(
+        out = Geometry(
             segments=np.concatenate(segs),
             circles=np.concatenate(circ),
             seg_owner=tuple(so),
@@ -829,6 +833,9 @@ class World:
             seg_height=np.concatenate(sh),
             circ_height=np.concatenate(ch),
         )
+        for name in ("segments", "circles", "seg_color", "circ_color", "seg_height", "circ_height"):
+            getattr(out, name).flags.writeable = False
+        return out
 
     def not_robot_filter(self) -> pymunk.ShapeFilter:
         """A shape filter for pymunk queries that skips the robot's own shape."""
