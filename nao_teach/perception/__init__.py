@@ -10,10 +10,50 @@ Pure numpy/scipy: no matplotlib, pymunk, qi, files or sockets (``vision.save_db`
 are the only two functions that touch a file).
 """
 
+from .fusion import (
+    FusionConfig,
+    LandmarkMeasurement,
+    PerceptionConfig,
+    fuse,
+    laser_objects,
+    match_by_bearing,
+    perceive,
+)
 from .kmeans import KMeans, assign_to_nearest_mean, choose_k, update_means
+from .objects import LaserObject, ObjectConfig, object_from_points
 from .scan import Scan, SegmentConfig, rows_to_scan, segment
+from .vision import (
+    Detection,
+    RecognitionDB,
+    VisionConfig,
+    detections_from_landmark_detected,
+    learn,
+    learn_background,
+    load_db,
+    recognise,
+    save_db,
+)
 
 __all__ = [
+    "perceive",
+    "PerceptionConfig",
+    "FusionConfig",
+    "LandmarkMeasurement",
+    "fuse",
+    "laser_objects",
+    "match_by_bearing",
+    "LaserObject",
+    "ObjectConfig",
+    "object_from_points",
+    "Detection",
+    "RecognitionDB",
+    "VisionConfig",
+    "learn",
+    "learn_background",
+    "recognise",
+    "save_db",
+    "load_db",
+    "detections_from_landmark_detected",
     "KMeans",
     "assign_to_nearest_mean",
     "update_means",

@@ -11,6 +11,7 @@ circle fit when the arc supports it, else the centroid (flat faces). Pure numpy.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -128,17 +129,23 @@ def fit_circle_kasa(points: ArrayLike) -> tuple[Array, float, float]:
         raise ValueError(f"fit_circle_kasa: need at least 3 points (n, 2), got {p.shape}")
     mu = p.mean(axis=0)
     q = p - mu  # centred: better conditioned
-    A = np.c_[2.0 * q, np.ones(q.shape[0])]
-    b = (q * q).sum(axis=1)
-    sol, _, rank, _ = np.linalg.lstsq(A, b, rcond=None)
-    if rank < 3:
+    # Normal equations of min ‖[2q 1] s − ‖q‖²‖ (3 × 3, solved directly: fast on small sets).
+    x, y = q[:, 0], q[:, 1]
+    z = x * x + y * y
+    n = float(q.shape[0])
+    sxx, sxy, syy = float(x @ x), float(x @ y), float(y @ y)
+    # centred data: Σx = Σy = 0, so the system splits into a 2 × 2 for the centre and c = mean z
+    det = sxx * syy - sxy * sxy
+    if not det > 1e-12 * max(sxx * syy, 1e-300):
         raise ValueError("fit_circle_kasa: points are collinear, no circle")
-    c = sol[:2]
-    r2 = sol[2] + c @ c
+    bx, by = float(x @ z) / 2.0, float(y @ z) / 2.0
+    c = np.array([(syy * bx - sxy * by) / det, (sxx * by - sxy * bx) / det])
+    r2 = float(z.sum()) / n + c @ c
     if not np.isfinite(r2) or r2 <= 0:
         raise ValueError("fit_circle_kasa: degenerate fit")
     rho = float(np.sqrt(r2))
-    rms = float(np.sqrt(np.mean((np.hypot(*(q - c).T) - rho) ** 2)))
+    d = q - c
+    rms = float(np.sqrt(np.mean((np.sqrt(d[:, 0] ** 2 + d[:, 1] ** 2) - rho) ** 2)))
     return c + mu, rho, rms
 
 
@@ -166,11 +173,15 @@ def fit_circle_known_radius(
         dist = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-12)
         res = dist - radius
         J = -d / dist[:, None]  # ∂ dist / ∂ c
-        step, *_ = np.linalg.lstsq(J, -res, rcond=None)
+        JtJ = J.T @ J
+        if abs(np.linalg.det(JtJ)) < 1e-18:
+            break  # one point or all on one ray: keep the start
+        step = np.linalg.solve(JtJ, -(J.T @ res))
         c = c + step
         if step @ step < 1e-16:
             break
-    res = np.hypot(*(p - c).T) - radius
+    d = p - c
+    res = np.sqrt(d[:, 0] ** 2 + d[:, 1] ** 2) - radius
     return c, float(np.sqrt(np.mean(res**2)))
 
 
@@ -180,12 +191,15 @@ def range_bearing_cov(center: ArrayLike, cov_xy: ArrayLike, cfg: ObjectConfig) -
     First-order propagation ``J Σ Jᵀ`` with ``J = ∂(r, φ)/∂(x, y)``, plus the sensor's noise
     floor ``diag(σ_r², σ_φ²)`` — the spread of a few points can be tiny, the laser is not.
     """
-    x, y = np.asarray(center, dtype=float)
+    x, y = (float(v) for v in np.asarray(center, dtype=float))
     r2 = max(x * x + y * y, 1e-12)
-    r = np.sqrt(r2)
+    r = math.sqrt(r2)
     J = np.array([[x / r, y / r], [-y / r2, x / r2]])
     sr = max(cfg.sigma_r_min, cfg.sigma_r_rel * r)
-    return J @ np.asarray(cov_xy, dtype=float) @ J.T + np.diag([sr * sr, cfg.sigma_phi**2])
+    out = J @ np.asarray(cov_xy, dtype=float) @ J.T
+    out[0, 0] += sr * sr
+    out[1, 1] += cfg.sigma_phi**2
+    return out
 
 
 def object_from_points(
@@ -226,19 +240,21 @@ def object_from_points(
             c is not None
             and cfg.min_radius <= r <= cfg.max_radius
             and rms <= cfg.max_fit_rms
-            and np.hypot(*c) > np.hypot(*centroid)
+            and math.hypot(*c) > math.hypot(*centroid)
         ):
             center, rho, method = c, r, "circle"
-    spread = np.cov(p.T) if n >= 2 else np.zeros((2, 2))
+    q = p - centroid
+    spread = (q.T @ q) / (n - 1) if n >= 2 else np.zeros((2, 2))
     cov = range_bearing_cov(center, spread / n, cfg)
     ang = np.arctan2(p[:, 1], p[:, 0])
+    cx, cy = float(center[0]), float(center[1])
     return LaserObject(
-        center=np.asarray(center, dtype=float),
-        range=float(np.hypot(*center)),
-        bearing=float(np.arctan2(center[1], center[0])),
+        center=np.array([cx, cy]),
+        range=math.hypot(cx, cy),
+        bearing=math.atan2(cy, cx),
         cov=cov,
         radius=rho,
-        width=float(np.ptp(ang) + cfg.sigma_phi),
+        width=float(ang.max() - ang.min() + cfg.sigma_phi),
         n_points=n,
         method=method,
         points=p,

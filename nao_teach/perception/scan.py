@@ -94,6 +94,8 @@ def rows_to_scan(rows: ArrayLike) -> Scan:
     >>> s.points.tolist(), len(s)
     ([[1.0, 0.0]], 1)
     """
+    if isinstance(rows, list) and rows:
+        rows = rows[: _packed_length(rows)]  # skip the padding without converting it
     try:
         arr = np.asarray(rows, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -111,6 +113,32 @@ def rows_to_scan(rows: ArrayLike) -> Scan:
     valid = finite & (length > 0.0)
     n_dropped = int(arr.shape[0] - padding.sum() - valid.sum())
     return _from_polar(length[valid] * 1e-3, angle[valid], n_dropped)
+
+
+def _is_padding(row: object) -> bool:
+    try:
+        return row[0] == 0 and row[1] == 0 and row[2] == 0 and row[3] == 0  # type: ignore[index]
+    except (TypeError, IndexError, KeyError):
+        return False
+
+
+def _packed_length(rows: list) -> int:
+    """Number of rows before the ``[0, 0, 0, 0]`` padding of a packed NAOqi scan.
+
+    ALLaser packs the passing rows first, so the padding is a suffix: find where it starts by
+    bisection, then check the suffix really is all padding (else keep every row). Converting
+    only the passing rows saves most of the cost of a 682-row nested list.
+    """
+    lo, hi = 0, len(rows)
+    while lo < hi:  # first index of the padding suffix, if the layout is packed
+        mid = (lo + hi) // 2
+        if _is_padding(rows[mid]):
+            hi = mid
+        else:
+            lo = mid + 1
+    if all(_is_padding(r) for r in rows[lo:]):
+        return lo
+    return len(rows)
 
 
 def scan_from_ranges(

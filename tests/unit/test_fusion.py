@@ -1,0 +1,184 @@
+"""Landmark or obstacle? (paper Fig. 7): matching, fusion, and the whole perception step."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from nao_teach.geometry import range_bearing, ray_cast
+from nao_teach.perception import (
+    Detection,
+    FusionConfig,
+    PerceptionConfig,
+    detections_from_landmark_detected,
+    fuse,
+    laser_objects,
+    match_by_bearing,
+    object_from_points,
+    perceive,
+)
+
+pytestmark = pytest.mark.timeout(60)
+
+
+def test_match_one_to_one_hungarian_beats_greedy():
+    # greedy nearest would give detection 0 the object at 0.05 and leave detection 1 unmatched;
+    # the assignment pairs both within the gate.
+    pairs = match_by_bearing([0.0, 0.09], [0.05, -0.06], 0.1)
+    assert sorted(pairs) == [(0, 1), (1, 0)]
+
+
+def test_match_gates():
+    assert match_by_bearing([0.0], [0.2], 0.1) == []
+    assert match_by_bearing([], [0.1], 0.1) == [] and match_by_bearing([0.1], [], 0.1) == []
+    # wrap-around: +pi and -pi are the same direction
+    assert match_by_bearing([np.pi - 0.01], [-np.pi + 0.01], 0.1) == [(0, 0)]
+    # a range gate keeps a far landmark off the near obstacle at the same bearing
+    assert match_by_bearing([0.0], [0.0], 0.1, [2.5], [0.9]) == []
+    assert match_by_bearing([0.0], [0.0], 0.1, [1.0], [0.9]) == [(0, 0)]
+    assert match_by_bearing([0.0], [0.0], 0.1, [np.nan], [0.9]) == [(0, 0)]
+
+
+def _obj(x, y, r=0.06):
+    phi = np.arctan2(-y, -x) + np.linspace(-1.2, 1.2, 15)
+    return object_from_points(np.c_[x + r * np.cos(phi), y + r * np.sin(phi)])
+
+
+def test_fuse_landmarks_and_obstacles():
+    objs = [_obj(1.0, 0.5), _obj(1.2, 0.0, 0.12), _obj(0.9, -0.5)]
+    dets = [
+        Detection(7, float(np.arctan2(0.5, 1.0)), 0.1),
+        Detection(None, 0.0, 0.2),  # an unknown blob: obstacle
+        Detection(3, 0.9, 0.1),  # seen by the camera, no laser object there
+    ]
+    meas, obstacles = fuse(dets, objs)
+    assert [m.id for m in meas] == [7]
+    assert meas[0].range == pytest.approx(np.hypot(1.0, 0.5), abs=0.02)
+    np.testing.assert_allclose(meas[0].z, [meas[0].range, meas[0].bearing])
+    assert meas[0].R.shape == (2, 2) and np.all(np.linalg.eigvalsh(meas[0].R) > 0)
+    assert len(obstacles) == 2  # the unknown blob's object and the unseen one
+    # nothing is a landmark without a recognised detection
+    assert fuse([], objs)[0] == [] and len(fuse([], objs)[1]) == 3
+
+
+def test_known_radius_refit_and_camera_only():
+    objs = [_obj(1.0, 0.0)]
+    meas, _ = fuse([Detection(1, 0.0, 0.1)], objs, FusionConfig(landmark_radius={1: 0.06}))
+    assert meas[0].range == pytest.approx(1.0, abs=1e-6)  # exact arc → exact centre
+    cfg = FusionConfig(camera_only=True)
+    meas, _ = fuse([Detection(2, 0.3, 0.05, range=2.4)], objs, cfg)
+    assert [(m.id, m.source) for m in meas] == [(2, "camera")]
+    assert meas[0].cov[0, 0] == pytest.approx((0.1 * 2.4) ** 2)
+
+
+def test_landmark_detected_conversion():
+    size = 0.12
+    d_true = 1.3
+    sx = 2 * np.arctan(size / (2 * d_true))
+    value = [
+        [10, 5000],
+        [[[0, 0.2, 0.1, sx, sx, 0.0], [64]], [[0, -0.3, 0.1, sx, sx, 0.0], [68]]],
+        [0.0, 0.0, 0.5, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.5, 0.0, 0.0, 0.0],
+        "CameraTop",
+    ]
+    dets = detections_from_landmark_detected(value, mark_size=size)
+    assert [d.id for d in dets] == [68, 64]  # sorted by bearing
+    assert dets[1].bearing == pytest.approx(0.2) and dets[1].range == pytest.approx(d_true)
+    assert dets[1].width == pytest.approx(sx)
+    assert detections_from_landmark_detected([]) == []
+    assert detections_from_landmark_detected(value)[0].range is None  # size unknown
+    # a camera turned left by 0.1 rad and 5 cm ahead: bearing and range are moved into R
+    value[2] = [0.05, 0.0, 0.5, 0.0, 0.0, 0.1]
+    d = detections_from_landmark_detected(value, mark_size={64: size, 68: size})[1]
+    p = np.array([0.05, 0.0]) + d_true * np.array([np.cos(0.3), np.sin(0.3)])
+    assert d.range == pytest.approx(np.hypot(*p)) and d.bearing == pytest.approx(
+        np.arctan2(p[1], p[0])
+    )
+    with pytest.raises(ValueError, match=r"LandmarkDetected\[1\]\[0\]"):
+        detections_from_landmark_detected([[0, 0], [["bad"]], [0] * 6, [0] * 6, "CameraTop"])
+
+
+# -- in the simulator --------------------------------------------------------------------------
+
+sim = pytest.importorskip("nao_teach.sim.sensors")
+world_mod = pytest.importorskip("nao_teach.sim.world")
+
+
+def _poses(sc, rng, n, clearance=0.35):
+    """Seeded poses on the robot's side of the room, clear of every object."""
+    objs = [np.array(o.shape.center) for o in (*sc.landmarks, *sc.obstacles)]
+    out = []
+    while len(out) < n:
+        x, y = rng.uniform([0.3, -0.7], [3.0, 0.7])
+        if all(np.hypot(x - c[0], y - c[1]) > clearance for c in objs):
+            out.append([x, y, rng.uniform(-0.8, 0.8)])
+    return out
+
+
+def test_perceive_in_the_simulator_with_naomarks():
+    sc = world_mod.load_scenario("aisl_lab")
+    w = world_mod.World(sc, seed=0)
+    rng = np.random.default_rng(4)
+    cam = sim.CameraModel()
+    cfg = PerceptionConfig(fusion=FusionConfig(landmark_radius=0.06))
+    n_meas, n_expected, errs = 0, 0, []
+    for pose in _poses(sc, rng, 100):
+        w.set_true_pose(pose)
+        X = w.true_pose()
+        rows = sim.laser_rows(w, sim.LaserConfig.paper(), rng)
+        value = sim.landmark_detected_value(w, cam, 0.0, rng)
+        dets = detections_from_landmark_detected(value, mark_size=0.12)
+        meas, obstacles = perceive(rows, dets, cfg)
+        # every landmark the camera recognises and the laser reaches is measured
+        g = w.geometry()
+        for d in dets:
+            r, b = range_bearing(X, np.array(sc.landmark(d.id).shape.center))
+            _, hit = ray_cast(X[:2], [X[2] + b], 1.45, g.segments, g.circles)
+            laser_sees = hit[0] >= 0 and g.owners[hit[0]] == ("landmark", d.id)
+            if laser_sees and r + 0.06 < 1.45 and abs(b) < np.pi / 2 - 0.1:
+                n_expected += 1
+                assert d.id in [m.id for m in meas]
+        ob = np.array(sc.obstacles[0].shape.center)
+        r_ob, b_ob = range_bearing(X, ob)
+        for m in meas:
+            r, b = range_bearing(X, np.array(sc.landmark(m.id).shape.center))
+            errs.append((m.range - r, float(np.angle(np.exp(1j * (m.bearing - b))))))
+            n_meas += 1
+            # no obstacle ever reported as a landmark
+            assert not (abs(m.range - r_ob) < 0.1 and abs(m.bearing - b_ob) < 0.1)
+        # the obstacle, when inside the laser's reach and view, is among the obstacles
+        if r_ob - 0.12 < 1.4 and abs(b_ob) < 1.4:
+            assert any(abs(o.bearing - b_ob) < 0.1 for o in obstacles)
+    e = np.abs(np.array(errs))
+    assert n_meas >= n_expected >= 15
+    assert np.all(e[:, 0] < 0.03) and np.all(e[:, 1] < 0.03)
+    assert np.median(e[:, 0]) < 0.005
+
+
+def test_laser_objects_choose_k_without_camera():
+    sc = world_mod.load_scenario("aisl_lab")
+    w = world_mod.World(sc, seed=0)
+    w.set_true_pose([1.2, 0.1, 0.0])  # landmark 1 at 0.5 m left, obstacle 0.8 m ahead, walls
+    rows = sim.laser_rows(w, sim.LaserConfig.paper(), np.random.default_rng(0))
+    objs = laser_objects(rows)
+    X = w.true_pose()
+    items = (*sc.landmarks, *sc.obstacles)
+    expect = [(*range_bearing(X, np.array(o.shape.center)), o.shape.radius) for o in items]
+    seen = [(r, b) for r, b, rad in expect if r - rad < 1.49 and abs(b) < np.pi / 2 - 0.1]
+    assert len(seen) == 3
+    for r, b in seen:  # each object once, at its place (centre from the circle fit)
+        near = [o for o in objs if abs(o.bearing - b) < 0.05]
+        assert len(near) == 1 and abs(near[0].range - r) < 0.05
+    # the long walls are dropped; a short wall fragment cut off by the range filter and by
+    # the landmark's shadow remains (an unknown object is an obstacle)
+    assert len(objs) <= len(seen) + 1
+
+
+def test_empty_and_degenerate_scans():
+    assert perceive([[0, 0.0, 0, 0]] * 682, []) == ([], [])
+    assert perceive([], [Detection(1, 0.0, 0.1)]) == ([], [])
+    one = [[800, 0.0, 800, 0]] + [[0, 0.0, 0, 0]] * 681
+    assert perceive(one, []) == ([], [])  # a single point is not an object
+    nan_rows = [[np.nan, 0.1, 0, 0]] * 5 + [[0, 0.0, 0, 0]] * 677
+    assert perceive(nan_rows, []) == ([], [])
