@@ -317,7 +317,12 @@ class SimBackend:
         remaining = float(duration)
         ctl = self.rates.control
         while remaining > 1e-12:
-            h = min(ctl, remaining)
+            # Control-step chunks only when something must look in between (a monitor such as
+            # ALNavigation's, or a landmark signal); else one SimNao.step (it ticks itself).
+            fine = self._monitors or (
+                self.landmark_subscribers and LANDMARK_KEY in self.subscribers
+            )
+            h = min(ctl if fine else 1.0, remaining)
             with self.lock:
                 self.nao.step(h)
                 for mon in list(self._monitors):
@@ -436,8 +441,10 @@ class SimBackend:
         """The current ``Device/Laser/Value`` (refreshed at most once per laser period)."""
         with self.lock:
             if self.laser_on and self._due("laser", self.rates.laser):
-                rows = self.sensors.laser_rows(self.world, self.laser_config, self.rng_laser)
-                self.memory[LASER_KEY] = _plain(rows)
+                # sensors.laser_rows gives plain Python ints and floats already (tested)
+                self.memory[LASER_KEY] = self.sensors.laser_rows(
+                    self.world, self.laser_config, self.rng_laser
+                )
             return self.memory[LASER_KEY]
 
     def sonar_values(self) -> tuple[float, float]:

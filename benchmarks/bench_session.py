@@ -1,0 +1,173 @@
+"""Session benchmarks: the laser over libqi loopback, and a simulated walk through the session.
+
+* ``laser getData over loopback``: ``ALMemory.getData("Device/Laser/Value")`` from a plain
+  ``qi.Session`` against ``nao-teach serve`` (a nested 682 x 4 list through libqi's dynamic
+  values) beside the typed path (``NaoTeachSim.getLaserBuffer``, decoded back into the same rows,
+  which ``nao_teach.connect("tcp://...")`` uses on the simulator), same server, same run.
+  Goal: >= 30 Hz.
+* ``120 s walk in process``: 120 s of simulated walking through the session calls, with laser
+  and sonar read at 10 Hz (the paper's laser settings) and landmark detections at 5 Hz; its
+  speed as a multiple of real time
+  (goal >= 200x) and the peak resident memory of the process that ran it (goal < 300 MB).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from nao_teach.bench import Result, median_time
+
+REPO = Path(__file__).resolve().parents[1]
+
+_WALK = r"""
+import json, math, resource, sys, time
+import nao_teach
+duration = float(sys.argv[1])
+s = nao_teach.connect("sim://aisl_lab_no_obstacle", seed=0)
+motion, mem = s.service("ALMotion"), s.service("ALMemory")
+s.service("ALSonar").subscribe("bench")
+s.service("ALLandMarkDetection").subscribe("bench")
+# the paper's laser settings (Table 3), as the mission uses them
+s.service("ALLaser").setDetectingLength(20, 1500)
+s.service("ALLaser").setOpeningAngle(-math.pi / 2, math.pi / 2)
+LASER = "Device/Laser/Value"
+L = "Device/SubDeviceList/US/Left/Sensor/Value"
+R = "Device/SubDeviceList/US/Right/Sensor/Value"
+t0 = time.perf_counter()
+k = 0
+while s.time() < duration - 1e-9:
+    # a slow slalom that stays inside the room: forward, turning back and forth
+    motion.move(0.06, 0.0, 0.25 * math.sin(0.2 * s.time()))
+    rows = mem.getData(LASER)
+    left, right = mem.getData(L), mem.getData(R)
+    if k % 2 == 0:
+        marks = mem.getData("LandmarkDetected")
+    s.sleep(0.1)
+    k += 1
+wall = time.perf_counter() - t0
+rss_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+print(json.dumps({"wall": wall, "sim": s.time(), "rss_mb": rss_mb, "periods": k}))
+"""
+
+
+def _walk(duration: float) -> dict:
+    env = dict(os.environ, QI_LOG_LEVEL="error", MPLBACKEND="Agg")
+    out = subprocess.run(
+        [sys.executable, "-c", _WALK, str(duration)],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        env=env,
+        timeout=600,
+    )
+    if out.returncode != 0:
+        raise RuntimeError(f"walk benchmark failed: {out.stderr[-2000:]}")
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def _start_server() -> tuple[subprocess.Popen, str]:
+    import select
+
+    env = dict(os.environ, QI_LOG_LEVEL="error", MPLBACKEND="Agg")
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "nao_teach.cli", "serve", "--port", "0", "--seed", "0"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=REPO,
+        env=env,
+    )
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline:
+        if proc.poll() is not None:
+            raise RuntimeError(f"nao-teach serve exited: {proc.stderr.read()}")
+        ready, _, _ = select.select([proc.stdout], [], [], 0.2)
+        if ready:
+            line = proc.stdout.readline().strip()
+            if line.startswith("listening on "):
+                return proc, line.split()[-1]
+    proc.kill()
+    raise RuntimeError("nao-teach serve did not start within 30 s")
+
+
+def _laser(quick: bool) -> list[Result]:
+    try:
+        import qi
+    except ImportError:
+        return [Result(name="laser getData over loopback", value=float("nan"), note="no qi")]
+    import nao_teach
+
+    proc, url = _start_server()
+    try:
+        raw = qi.Session()
+        raw.connect(url)
+        mem = raw.service("ALMemory")
+        session = nao_teach.connect(url)
+        fast = session.service("ALMemory")
+        key = "Device/Laser/Value"
+        repeat, number = (5, 5) if quick else (15, 10)
+        plain = median_time(lambda: mem.getData(key), repeat=repeat, number=number)
+        typed = median_time(lambda: fast.getData(key), repeat=repeat, number=number)
+        session.close()
+        raw.close()
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(5)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+    return [
+        Result(
+            name="laser getData over loopback (nested list)",
+            value=plain,
+            goal=">= 30 Hz (<= 33 ms)",
+            met=plain <= 1 / 30,
+            note=f"{1 / plain:.0f} calls/s",
+        ),
+        Result(
+            name="laser rows over loopback (typed buffer)",
+            value=typed,
+            peer="nested list getData",
+            peer_value=plain,
+            ratio=plain / typed,
+            goal=">= 30 Hz (<= 33 ms)",
+            met=typed <= 1 / 30,
+            note=f"{1 / typed:.0f} calls/s",
+        ),
+    ]
+
+
+def run(quick: bool = False) -> list[Result]:
+    duration = 30.0 if quick else 120.0
+    w = _walk(duration)
+    speed = w["sim"] / w["wall"]
+    out = [
+        Result(
+            name=f"{duration:.0f} s walk in process (laser+sonar 10 Hz, marks 5 Hz)",
+            value=w["wall"],
+            peer="real time",
+            peer_value=w["sim"],
+            ratio=speed,
+            goal=">= 200x real time",
+            met=speed >= 200,
+            note=f"{w['periods']} periods",
+        ),
+        Result(
+            name=f"{duration:.0f} s walk: peak memory (process RSS)",
+            value=w["rss_mb"],
+            unit="MB",
+            goal="< 300 MB",
+            met=w["rss_mb"] < 300,
+        ),
+    ]
+    return out + _laser(quick)
+
+
+if __name__ == "__main__":
+    for r in run(quick="--quick" in sys.argv):
+        print(r)
