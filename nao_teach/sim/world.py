@@ -727,11 +727,17 @@ class World:
         n = int(math.floor(self._acc / self.dt + 1e-9))
         self._acc -= n * self.dt
         body, ctrl, space, dt = self.robot_body, self.control_body, self.space, self.dt
-        vx, vy, wz = self._v_R
-        for _ in range(n):
-            c, s = math.cos(body.angle), math.sin(body.angle)
-            ctrl.velocity = (c * vx - s * vy, s * vx + c * vy)
+        vx, vy, wz = (float(v) for v in self._v_R)
+        if n:
             ctrl.angular_velocity = wz
+        last = None
+        for _ in range(n):
+            # the body velocity is held in R: turn it into W whenever the heading changed
+            th = body.angle
+            if th != last:
+                c, s = math.cos(th), math.sin(th)
+                ctrl.velocity = (c * vx - s * vy, s * vx + c * vy)
+                last = th
             space.step(dt)
             self._steps += 1
             self.version += 1
