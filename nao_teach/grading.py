@@ -82,15 +82,19 @@ class Limits:
     ----------
     cpu_s : CPU seconds per pytest subprocess (``RLIMIT_CPU``)
     memory_mb : address-space limit (``RLIMIT_AS``) [MiB]
-    wall_s : wall-clock budget for grading one implementation, all re-runs included [s]
+    wall_s : wall-clock limit of one pytest subprocess [s]
+    total_s : wall-clock budget for grading one implementation, all re-runs included [s]
     output_mb : largest file (captured output, scratch files) it may write (``RLIMIT_FSIZE``)
+    test_timeout_s : caps each graded test's own timeout (None: the tests' timeouts)
     max_file_kb : in class mode, submitted ``ex*.py`` files larger than this are not copied
     """
 
     cpu_s: float = 120.0
     memory_mb: int = 3072
-    wall_s: float = 240.0
+    wall_s: float = 150.0
+    total_s: float = 300.0
     output_mb: int = 64
+    test_timeout_s: float | None = None
     max_file_kb: int = 512
 
 
@@ -146,7 +150,11 @@ def _preexec(limits: Limits):
 
 
 def _child_env(scratch: Path) -> dict[str, str]:
-    env = {k: v for k, v in os.environ.items() if not k.startswith(("NAO_TEACH_IMPL", "PYTEST_"))}
+    env = {
+        k: v
+        for k, v in os.environ.items()
+        if not k.startswith(("NAO_TEACH_IMPL", "PYTEST_", "COV_"))
+    }
     home = scratch / "home"
     tmp = scratch / "tmp"
     home.mkdir(exist_ok=True)
@@ -161,6 +169,8 @@ def _child_env(scratch: Path) -> dict[str, str]:
         OMP_NUM_THREADS="1",
         OPENBLAS_NUM_THREADS="1",
         MKL_NUM_THREADS="1",
+        # Only the plugins grading needs (saves ~0.4 s of imports per run); loaded with -p.
+        PYTEST_DISABLE_PLUGIN_AUTOLOAD="1",
     )
     return env
 
@@ -193,12 +203,17 @@ def _run_pytest(
         "-o",
         "addopts=",
         "-p",
+        "pytest_timeout",
+        "-p",
         "nao_teach.pytest_plugin",
         "-p",
         "no:cacheprovider",
         "-q",
+        "--tb=no",  # verdicts carry their own messages; tracebacks cost ~50 ms per failure
         "--timeout=60",
     ]
+    if limits.test_timeout_s:
+        cmd.append(f"--nao-teach-timeout={limits.test_timeout_s:g}")
     killed = False
     with open(out, "wb") as fo, open(err, "wb") as fe:
         proc = subprocess.Popen(  # noqa: S603 (our own interpreter and arguments)
@@ -256,8 +271,7 @@ def _death(
     """(status, message) for a test during which the pytest process died."""
     if killed:
         return "timeout", (
-            f"timed out: the grader stopped your code after {limits.wall_s:g} s in total "
-            "(an endless loop?)"
+            f"timed out: the grader stopped your code after {limits.wall_s:g} s (an endless loop?)"
         )
     if rc is not None and rc < 0:
         sig = -rc
@@ -320,7 +334,7 @@ def grade(
 
 
 def _grade_in(impl: Path, tdir: Path, chosen: list[str], limits: Limits, work: Path) -> dict:
-    deadline = time.monotonic() + limits.wall_s
+    deadline = time.monotonic() + limits.total_s
     collected: list[dict] | None = None
     verdicts: dict[str, dict] = {}
     args = [str(tdir / f"test_{e}.py") for e in chosen]
@@ -328,7 +342,8 @@ def _grade_in(impl: Path, tdir: Path, chosen: list[str], limits: Limits, work: P
         left = deadline - time.monotonic()
         if left <= 0:
             break
-        records, rc, killed, stderr = _run_pytest(args, impl, work, limits, left, str(attempt))
+        budget = min(left, limits.wall_s)
+        records, rc, killed, stderr = _run_pytest(args, impl, work, limits, budget, str(attempt))
         if collected is None:
             col = [r for r in records if r.get("type") == "collected"]
             if not col:
@@ -576,7 +591,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--csv", metavar="FILE", help="class mode: write the gradebook CSV")
     ap.add_argument("--cpu", type=float, default=Limits.cpu_s, help="CPU seconds per run")
     ap.add_argument("--memory", type=int, default=Limits.memory_mb, help="memory limit [MiB]")
-    ap.add_argument("--wall", type=float, default=Limits.wall_s, help="wall-clock per student [s]")
+    ap.add_argument("--wall", type=float, default=Limits.wall_s, help="wall-clock per run [s]")
+    ap.add_argument(
+        "--total",
+        type=float,
+        default=Limits.total_s,
+        help="wall-clock per student, re-runs included [s]",
+    )
     ap.add_argument(
         "--fail-under",
         type=float,
@@ -585,7 +606,7 @@ def main(argv: list[str] | None = None) -> int:
         help="exit 1 when the score is below PERCENT (single mode)",
     )
     args = ap.parse_args(argv)
-    limits = Limits(cpu_s=args.cpu, memory_mb=args.memory, wall_s=args.wall)
+    limits = Limits(cpu_s=args.cpu, memory_mb=args.memory, wall_s=args.wall, total_s=args.total)
     try:
         if args.submissions:
             results = grade_class(args.submissions, args.jobs, limits, args.exercise, progress=True)

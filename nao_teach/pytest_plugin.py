@@ -22,11 +22,13 @@ What it adds
 
 from __future__ import annotations
 
+import errno
 import hashlib
 import importlib.util
 import json
 import os
 import sys
+import threading
 import traceback
 from dataclasses import dataclass
 from pathlib import Path
@@ -50,6 +52,7 @@ TIMEOUT_PREFIX = "Timeout (>"  # pytest-timeout's failure message (signal method
 _VERDICT_KEY = pytest.StashKey["Verdict"]()
 _RESULTS_KEY = pytest.StashKey["_ResultsWriter"]()
 _SCORES_KEY = pytest.StashKey[dict]()
+_TIMER_KEY = pytest.StashKey["threading.Timer"]()
 
 
 def repo_root() -> Path:
@@ -201,7 +204,8 @@ def classify(exc: BaseException, impl_dir: Path | None) -> tuple[str, str]:
         if isinstance(e, NotImplementedError):
             return "not_attempted", _first_lines(f"not attempted yet: {e}", 1)
         if isinstance(e, ImplLoadError):
-            return e.status, _first_lines(str(e), 2)
+            pre = "not attempted yet: " if e.status == "not_attempted" else ""
+            return e.status, _first_lines(pre + str(e), 2)
     where = _where(exc.__traceback__, impl_dir) if impl_dir is not None else ""
     at = f" (at {where})" if where else ""
     text = str(exc)
@@ -211,6 +215,8 @@ def classify(exc: BaseException, impl_dir: Path | None) -> tuple[str, str]:
         # The tests' assert messages are written for students; drop pytest's rewritten expression.
         msg = text.split("\nassert ")[0] if "\nassert " in text else text
         return "failed", _first_lines(msg or "wrong result", 3) + at
+    if isinstance(exc, OSError) and exc.errno == errno.EFBIG:
+        return "error", f"printed or wrote far too much (over the grader's file-size limit){at}"
     if isinstance(exc, SystemExit):
         return "error", f"your code called sys.exit({exc.code!r}){at}"
     return "error", _first_lines(f"{type(exc).__name__}: {text}", 2) + at
@@ -221,10 +227,12 @@ class _ResultsWriter:
 
     def __init__(self, path: str) -> None:
         self._fh = open(path, "a", encoding="utf-8")  # open for the whole session
+        self._lock = threading.Lock()  # the watchdog thread writes too
 
     def write(self, obj: dict) -> None:
-        self._fh.write(json.dumps(obj) + "\n")
-        self._fh.flush()
+        with self._lock:
+            self._fh.write(json.dumps(obj) + "\n")
+            self._fh.flush()
 
     def close(self) -> None:
         self._fh.close()
@@ -245,6 +253,14 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         default=None,
         metavar="FILE",
         help="append the graded tests' verdicts to FILE as JSON lines (used by nao-teach grade)",
+    )
+    group.addoption(
+        "--nao-teach-timeout",
+        action="store",
+        type=float,
+        default=None,
+        metavar="S",
+        help="cap every graded test's timeout at S seconds (the grader's per-test limit)",
     )
 
 
@@ -297,6 +313,19 @@ def load_exercise(impl_dir: Path):
     return load
 
 
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    cap = config.getoption("--nao-teach-timeout", None)
+    if not cap:
+        return
+    for item in items:
+        if points_of(item) is None:
+            continue
+        m = item.get_closest_marker("timeout")
+        own = float(m.args[0]) if m is not None and m.args else float(cap)
+        # Prepended, so that pytest-timeout's get_closest_marker finds it first.
+        item.add_marker(pytest.mark.timeout(min(own, float(cap))), append=False)
+
+
 def pytest_collection_finish(session: pytest.Session) -> None:
     w = session.config.stash.get(_RESULTS_KEY, None)
     tests = []
@@ -318,6 +347,39 @@ def pytest_collection_finish(session: pytest.Session) -> None:
         w.write({"type": "collected", "impl": str(impl) if impl else None, "tests": tests})
 
 
+WATCHDOG_GRACE_S = 1.5  # beyond a test's timeout before the watchdog ends the process
+
+
+def _watchdog(item: pytest.Item, w: _ResultsWriter) -> threading.Timer | None:
+    """In grading runs: a timer that records ``timeout`` and ends the process if the test runs
+    ``WATCHDOG_GRACE_S`` past its timeout — when the submission blocked pytest-timeout's
+    SIGALRM (ignored it, or sits in C code). The grader then re-runs the other exercises."""
+    m = item.get_closest_marker("timeout")
+    limit = float(m.args[0]) if m is not None and m.args else None
+    if not limit:
+        return None
+    pts = points_of(item) or 0.0
+
+    def fire() -> None:
+        w.write(
+            {
+                "type": "result",
+                "nodeid": item.nodeid,
+                "status": "timeout",
+                "score": 0.0,
+                "max": pts,
+                "message": f"timed out after {limit:g} s (and your code blocked the timeout "
+                "signal): an endless loop?",
+            }
+        )
+        os._exit(70)
+
+    t = threading.Timer(limit + WATCHDOG_GRACE_S, fire)
+    t.daemon = True
+    t.start()
+    return t
+
+
 @pytest.hookimpl(tryfirst=True)
 def pytest_runtest_setup(item: pytest.Item) -> None:
     if points_of(item) is None:
@@ -325,6 +387,9 @@ def pytest_runtest_setup(item: pytest.Item) -> None:
     w = item.config.stash.get(_RESULTS_KEY, None)
     if w is not None:
         w.write({"type": "start", "nodeid": item.nodeid})
+        timer = _watchdog(item, w)
+        if timer is not None:
+            item.stash[_TIMER_KEY] = timer
 
 
 @pytest.hookimpl(hookwrapper=True)
@@ -337,7 +402,9 @@ def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo):
     prev = item.stash.get(_VERDICT_KEY, None)
     if report.skipped:
         if prev is None:
-            item.stash[_VERDICT_KEY] = Verdict("skipped", 0.0, 0.0, "skipped")
+            lr = report.longrepr
+            why = lr[2] if isinstance(lr, tuple) and len(lr) == 3 else str(lr)
+            item.stash[_VERDICT_KEY] = Verdict("skipped", 0.0, 0.0, why[:300])
         return
     if report.passed:
         if prev is None and report.when == "call":
@@ -360,15 +427,17 @@ def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo):
 @pytest.hookimpl(hookwrapper=True, trylast=True)
 def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None):
     yield
+    timer = item.stash.get(_TIMER_KEY, None)
+    if timer is not None:
+        timer.cancel()
     pts = points_of(item)
     if pts is None:
         return
     v = item.stash.get(_VERDICT_KEY, None) or Verdict("error", 0.0, pts, "no result recorded")
-    if v.status == "skipped":
-        return
-    scores = item.config.stash[_SCORES_KEY]
-    got, mx = scores.get(exercise_of(item), (0.0, 0.0))
-    scores[exercise_of(item)] = (got + v.score, mx + v.max)
+    if v.status != "skipped":  # a skipped test (no simulator, say) is worth nothing either way
+        scores = item.config.stash[_SCORES_KEY]
+        got, mx = scores.get(exercise_of(item), (0.0, 0.0))
+        scores[exercise_of(item)] = (got + v.score, mx + v.max)
     w = item.config.stash.get(_RESULTS_KEY, None)
     if w is not None:
         w.write(

@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from filterpy.kalman import KalmanFilter
 from gradelib import as_array, check_close
-from scipy.stats import chi2
 
 pytestmark = pytest.mark.timeout(20)
 
@@ -19,6 +17,8 @@ R = np.diag([0.04, 0.09])
 
 @pytest.mark.points(2)
 def test_predict_matches_filterpy(ex):
+    from filterpy.kalman import KalmanFilter
+
     x0 = np.array([1.0, -0.5, 0.3, 0.1])
     P0 = np.diag([0.2, 0.3, 0.1, 0.05])
     kf = KalmanFilter(dim_x=4, dim_z=2)
@@ -31,6 +31,8 @@ def test_predict_matches_filterpy(ex):
 
 @pytest.mark.points(3)
 def test_update_matches_filterpy(ex):
+    from filterpy.kalman import KalmanFilter
+
     rng = np.random.default_rng(2)
     x0 = np.array([1.0, -0.5, 0.3, 0.1])
     A = rng.normal(size=(4, 4))
@@ -57,6 +59,8 @@ def test_update_keeps_covariance_symmetric_positive(ex):
 
 @pytest.mark.points(2)
 def test_filter_is_consistent_nees_chi2(ex):
+    from scipy.stats import chi2
+
     # 30 Monte Carlo runs of 40 steps: the average NEES of the 4-D state stays in the 95 % bounds.
     runs, steps = 30, 40
     rng = np.random.default_rng(11)

@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from filterpy.kalman import ExtendedKalmanFilter
 from gradelib import as_array, check_close, fmt, num_jacobian, wrap
-from scipy.stats import chi2
 
 from nao_teach import geometry
 
@@ -101,6 +99,8 @@ def test_add_landmark(ex):
 
 
 def _filterpy_update(x, P, z, j, R):
+    from filterpy.kalman import ExtendedKalmanFilter
+
     ekf = ExtendedKalmanFilter(dim_x=len(x), dim_z=2)
     ekf.x, ekf.P = x.copy(), P.copy()
 
@@ -146,6 +146,8 @@ def test_update_wraps_the_bearing_innovation(ex):
 @pytest.mark.points(3)
 def test_slam_run_is_consistent_nees_chi2(ex):
     """30 simulated runs round two landmarks: the pose NEES stays within the 95 % χ² bounds."""
+    from scipy.stats import chi2
+
     landmarks = np.array([[1.5, 0.8], [1.0, -0.9]])
     runs, steps = 30, 40
     rng = np.random.default_rng(5)

@@ -77,3 +77,33 @@ def test_loop_settles_on_a_first_order_plant(ex):
         "(want within the threshold, about 0.05)"
     )
     assert np.abs(errs).max() <= 1.0 + 1e-9 and np.all(np.isfinite(errs)), "the loop diverges"
+
+
+@pytest.mark.points(2)
+def test_heading_loop_in_the_simulator(ex):
+    """NAO drifts when it walks open loop; the student's PI law on the heading keeps it on y = 0."""
+    try:
+        import nao_teach
+        from nao_teach.robot import Robot
+
+        session = nao_teach.connect("sim://aisl_lab", seed=3)
+    except Exception as exc:  # the simulator is optional for this test: no points either way
+        pytest.skip(f"simulator not available: {exc}")
+    robot = Robot(session)
+    robot.wake_up()
+    T, lookahead = 0.1, 0.3
+    s = 0.0
+    lateral = []
+    for _ in range(120):  # 12 s at 0.1 m/s: from x = 0.3 to about 1.5 m, short of the obstacle
+        x, y, th = robot.true_pose()  # a perfect estimate: this test grades the controller
+        e = float((np.arctan2(-y, lookahead) - th + np.pi) % (2 * np.pi) - np.pi)
+        wz, s = _step(ex, e, s, kp=0.8, Ti=5.5, T=T, eps=0.02, u0=0.0)
+        robot.move(0.1, 0.0, wz)
+        session.sleep(T)
+        lateral.append(float(robot.true_pose()[1]))
+    robot.stop()
+    lateral = np.abs(np.array(lateral))
+    assert lateral[-40:].max() <= 0.05, (
+        f"in the simulator the heading loop left the robot {lateral[-40:].max():.3f} m off the "
+        "line y = 0 (want <= 0.05 m): check the PI branch and the integral"
+    )

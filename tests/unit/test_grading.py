@@ -1,0 +1,310 @@
+"""The grader: solutions score 100 %, stubs 0 with "not attempted yet", wrong and hostile
+submissions lose their own points only (one batched class-mode run, DESIGN §7)."""
+
+from __future__ import annotations
+
+import csv
+import inspect
+import json
+import shutil
+import textwrap
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import pytest
+
+from nao_teach import grading
+from nao_teach.pytest_plugin import load_impl_module
+
+pytestmark = pytest.mark.timeout(240)
+
+ROOT = Path(__file__).resolve().parents[2]
+SOLUTIONS = ROOT / "solutions"
+EXERCISES = ROOT / "exercises"
+WRONG = ROOT / "tests" / "exercises" / "wrong"
+MODULES = sorted(p.stem for p in SOLUTIONS.glob("ex*.py"))
+
+# Wrong implementations, grouped so that each student holds at most one file per exercise (each
+# exercise is graded on its own, so a group grades exactly like separate students); the hostile
+# students below hand in some of them too.
+GROUPS = {
+    "wrong_a": ["ex01_no_wrap", "ex02_nan_empty", "ex03_no_wrap", "ex04_no_inverse",
+                "ex05_no_cross_cov", "ex06_ignores_eps", "ex07_ignores_security"],
+    "wrong_b": ["ex01_jacobian_sign", "ex05_no_inverse", "ex06_no_integral", "ex07_turns_towards"],
+    "loop": ["ex05_observe_sign"],
+    "sleeper": ["ex05_no_bearing_wrap"],
+}  # fmt: skip
+
+HOSTILE = {
+    # An endless loop that pytest-timeout can interrupt (SIGALRM), in one case only.
+    "loop": {
+        "ex07_avoidance.py": """
+            def avoid(sonar_left, sonar_right, security=0.3):
+                while security != 0.3:
+                    pass
+                if min(sonar_left, sonar_right) < security:
+                    return 0.0, 0.5 if sonar_right <= sonar_left else -0.5
+                return 0.1, 0.0
+        """,
+    },
+    # An endless loop that ignores SIGALRM: only the wall-clock limit stops it.
+    "sleeper": {
+        "ex01_motion.py": """
+            import signal
+            import time
+
+            signal.signal(signal.SIGALRM, signal.SIG_IGN)
+
+
+            def wrap_angle(a):
+                while True:
+                    time.sleep(0.05)
+        """,
+    },
+    # os.abort() in one exercise, sys.exit at import in another.
+    "crashy": {
+        "ex02_kmeans.py": """
+            import os
+
+
+            def laser_rows_to_points(rows):
+                os.abort()
+        """,
+        "ex03_landmarks.py": """
+            import sys
+
+            sys.exit(3)
+        """,
+    },
+    # A syntax error, os._exit, and output without end (the file-size limit stops it).
+    "noisy": {
+        "ex04_kalman.py": """
+            import os
+
+
+            def kf_predict(x, P, F, Q):
+                os._exit(0)
+        """,
+        "ex05_ekf_slam.py": "def predict(x, P, delta_R, Q)\n    return x, P\n",
+        "ex07_avoidance.py": """
+            def avoid(sonar_left, sonar_right, security=0.3):
+                while True:
+                    print("x" * 100000)
+        """,
+    },
+}
+# Each hostile student also hands in a correct file for one exercise it does not break: that
+# exercise must still get full marks.
+INTACT = {"loop": "ex06_pi", "sleeper": "ex07_avoidance", "crashy": "ex06_pi",
+          "noisy": "ex03_landmarks"}  # fmt: skip
+
+LIMITS = grading.Limits(cpu_s=60, wall_s=60, total_s=120, output_mb=4, test_timeout_s=3)
+
+
+def _case_module(case: str) -> str:
+    (f,) = (WRONG / case).glob("ex*.py")
+    return f.stem
+
+
+def _grade_gil_holder(folder: Path) -> dict:
+    """A regular expression with catastrophic backtracking holds the GIL: no signal handler and
+    no watchdog thread runs, only the grader's wall-clock limit (or the CPU limit) ends it."""
+    (folder / "ex03_landmarks.py").write_text(
+        "import re\n\n\ndef cluster_range_bearing(points):\n"
+        "    return re.match(r'(a+)+$', 'a' * 64 + 'b')\n"
+    )
+    return grading.grade(folder, ["ex03"], grading.Limits(wall_s=4, total_s=5))
+
+
+@pytest.fixture(scope="module")
+def gil_holder(tmp_path_factory):
+    # Graded in a thread beside the class run (it waits on its wall-clock limit, not the CPU).
+    pool = ThreadPoolExecutor(1)
+    fut = pool.submit(_grade_gil_holder, tmp_path_factory.mktemp("gil"))
+    yield fut
+    pool.shutdown()
+
+
+@pytest.fixture(scope="module")
+def class_results(tmp_path_factory, gil_holder) -> tuple[dict, Path]:
+    subs = tmp_path_factory.mktemp("submissions")
+    shutil.copytree(SOLUTIONS, subs / "solutions")
+    shutil.copytree(EXERCISES, subs / "stubs")
+    for group, cases in GROUPS.items():
+        (subs / group).mkdir(exist_ok=True)
+        for case in cases:
+            for f in (WRONG / case).glob("ex*.py"):
+                shutil.copy(f, subs / group / f.name)
+    for student, files in HOSTILE.items():
+        (subs / student).mkdir(exist_ok=True)
+        for name, text in files.items():
+            (subs / student / name).write_text(textwrap.dedent(text).lstrip("\n"))
+        shutil.copy(SOLUTIONS / f"{INTACT[student]}.py", subs / student)
+    results = grading.grade_class(subs, jobs=2, limits=LIMITS)
+    out = tmp_path_factory.mktemp("gradebook") / "grades.csv"
+    grading.write_gradebook_csv(results, out)
+    return results, out
+
+
+def _tests(result: dict, ex: str) -> dict[str, dict]:
+    return {t["name"]: t for t in result["exercises"][ex]["tests"]}
+
+
+def test_solutions_score_100_percent(class_results) -> None:
+    r = class_results[0]["solutions"]
+    assert set(r["exercises"]) == set(MODULES)
+    assert r["max"] > 0 and r["total"] == r["max"], grading.format_scoreboard(r)
+    for ex in r["exercises"].values():
+        assert all(t["status"] == "passed" for t in ex["tests"])
+
+
+def test_result_follows_the_json_schema(class_results) -> None:
+    r = json.loads(json.dumps(class_results[0]["wrong_a"]))
+    assert set(r) >= {"total", "max", "exercises"}
+    assert isinstance(r["total"], float) and isinstance(r["max"], float)
+    for ex in r["exercises"].values():
+        assert set(ex) == {"score", "max", "tests"}
+        assert ex["score"] == pytest.approx(sum(t["score"] for t in ex["tests"]))
+        for t in ex["tests"]:
+            assert set(t) == {"name", "score", "max", "status", "message"}
+            assert t["status"] in grading.STATUSES
+            assert isinstance(t["score"], float) and isinstance(t["max"], float)
+            assert (t["status"] == "passed") == (t["score"] == t["max"] > 0)
+
+
+def test_stubs_score_zero_not_attempted(class_results) -> None:
+    r = class_results[0]["stubs"]
+    assert r["total"] == 0.0 and r["max"] > 0
+    for ex in r["exercises"].values():
+        for t in ex["tests"]:
+            # A simulator test may skip, never crash; every graded test says what to do.
+            assert t["status"] == "not_attempted", t
+            assert t["message"].startswith("not attempted yet: Exercise "), t
+
+
+@pytest.mark.parametrize("case", sorted(c for cs in GROUPS.values() for c in cs))
+def test_wrong_implementation_loses_points(class_results, case: str) -> None:
+    group = next(g for g, cs in GROUPS.items() if case in cs)
+    ex = _case_module(case)
+    r = class_results[0][group]["exercises"][ex]
+    assert 0 < r["max"] and r["score"] < r["max"], f"{case}: {r}"
+    lost = [t for t in r["tests"] if t["score"] < t["max"]]
+    assert all(t["status"] in ("failed", "error") and t["message"] for t in lost), lost
+
+
+def test_hostile_submissions_are_contained(class_results) -> None:
+    res = class_results[0]
+    for student, ex in INTACT.items():
+        got = res[student]["exercises"][ex]
+        assert got["score"] == got["max"] > 0, f"{student}: {ex} lost points: {got}"
+    loop = _tests(res["loop"], "ex07_avoidance")
+    assert loop["test_security_distance_is_used"]["status"] == "timeout", loop
+    assert (
+        "timed out (at ex07_avoidance.py, line 2"
+        in loop["test_security_distance_is_used"]["message"]
+    )
+    assert {t["status"] for n, t in loop.items() if n != "test_security_distance_is_used"} == {
+        "passed"
+    }, loop
+    sleeper = _tests(res["sleeper"], "ex01_motion")["test_wrap_angle"]
+    assert sleeper["status"] == "timeout" and "blocked the timeout" in sleeper["message"], sleeper
+    crashy = res["crashy"]["exercises"]
+    abort = _tests(res["crashy"], "ex02_kmeans")["test_laser_rows_to_points"]
+    assert abort["status"] == "error" and "crashed Python (abort)" in abort["message"], abort
+    assert "ex02_kmeans.py line 5" in abort["message"], abort
+    assert crashy["ex02_kmeans"]["score"] == 0.0
+    exit_ = _tests(res["crashy"], "ex03_landmarks")
+    assert all("sys.exit(3)" in t["message"] for t in exit_.values()), exit_
+    os_exit = _tests(res["noisy"], "ex04_kalman")["test_predict_matches_filterpy"]
+    assert "ended the Python process" in os_exit["message"], os_exit
+    noisy = res["noisy"]["exercises"]
+    assert all(
+        t["status"] == "error" and "does not compile" in t["message"] and "line 1" in t["message"]
+        for t in noisy["ex05_ekf_slam"]["tests"]
+    ), noisy["ex05_ekf_slam"]
+    flood = [t for t in noisy["ex07_avoidance"]["tests"] if "too much" in t["message"]]
+    assert flood and noisy["ex07_avoidance"]["score"] == 0.0, noisy["ex07_avoidance"]
+    assert "not attempted yet" in _tests(res["noisy"], "ex01_motion")["test_wrap_angle"]["message"]
+
+
+def test_wall_clock_limit_stops_code_that_holds_the_interpreter(gil_holder) -> None:
+    r = gil_holder.result()
+    tests = r["exercises"]["ex03_landmarks"]["tests"]
+    assert r["total"] == 0.0 and tests[0]["status"] == "timeout", tests
+    assert "timed out" in tests[0]["message"], tests
+    assert all(t["message"].startswith("not run") for t in tests[1:]), tests
+
+
+def test_gradebook_csv(class_results) -> None:
+    results, path = class_results
+    rows = list(csv.DictReader(path.open()))
+    assert [r["student"] for r in rows] == sorted(results)
+    sol = next(r for r in rows if r["student"] == "solutions")
+    assert float(sol["total"]) == float(sol["max"]) > 0
+    assert sum(float(sol[m]) for m in MODULES) == float(sol["total"])
+    assert float(next(r for r in rows if r["student"] == "stubs")["total"]) == 0.0
+
+
+def test_scoreboard_and_gradescope(class_results) -> None:
+    r = class_results[0]["wrong_a"]
+    board = grading.format_scoreboard(r)
+    lost = [t for ex in r["exercises"].values() for t in ex["tests"] if t["score"] < t["max"]]
+    assert len([ln for ln in board.splitlines() if ln.startswith("    - ")]) == len(lost)
+    gs = grading.to_gradescope(r)
+    assert gs["score"] == r["total"]
+    assert sum(t["max_score"] for t in gs["tests"]) == r["max"]
+    assert {t["status"] for t in gs["tests"]} <= {"passed", "failed"}
+
+
+@pytest.mark.parametrize("module", MODULES)
+def test_stub_has_the_solution_signatures(module: str) -> None:
+    sol = load_impl_module(SOLUTIONS, module)
+    stub = load_impl_module(EXERCISES, module)
+    funcs = {
+        n for n, f in vars(sol).items() if inspect.isfunction(f) and f.__module__ == sol.__name__
+    }
+    assert funcs, module
+    for name in funcs:
+        assert inspect.signature(getattr(stub, name)) == inspect.signature(getattr(sol, name)), name
+        assert (getattr(stub, name).__doc__ or "") == (getattr(sol, name).__doc__ or "")
+
+
+def test_exercise_modules_stand_alone() -> None:
+    """Only numpy, the standard library and nao_teach; no relative or cross-exercise imports."""
+    import ast
+    import sys
+
+    for folder in (SOLUTIONS, EXERCISES):
+        for path in folder.glob("ex*.py"):
+            for node in ast.walk(ast.parse(path.read_text())):
+                if isinstance(node, ast.ImportFrom):
+                    assert node.level == 0, f"{path}: relative import"
+                    names = [node.module or ""]
+                elif isinstance(node, ast.Import):
+                    names = [a.name for a in node.names]
+                else:
+                    continue
+                for n in names:
+                    top = n.split(".")[0]
+                    ok = (
+                        top in ("numpy", "nao_teach", "__future__")
+                        or top in sys.stdlib_module_names
+                    )
+                    assert ok and not top.startswith("ex0"), f"{path}: imports {n}"
+
+
+def test_run_exercise_tests_prints_and_returns(capsys) -> None:
+    r = grading.run_exercise_tests("03", impl="solutions")
+    out = capsys.readouterr().out
+    assert r["score"] == r["max"] > 0 and set(r) == {"score", "max", "tests"}
+    assert "ex03_landmarks" in out and "well done" in out
+
+
+def test_grade_cli_errors_are_clear(tmp_path, capsys, monkeypatch) -> None:
+    assert grading.main(["--impl", str(tmp_path / "nope")]) == 2
+    assert "is not a folder" in capsys.readouterr().err
+    monkeypatch.setenv("NAO_TEACH_TESTS", str(tmp_path))
+    assert grading.main(["--impl", "solutions"]) == 2
+    assert "no graded tests" in capsys.readouterr().err
+    with pytest.raises(grading.GradingError, match="unknown exercise"):
+        grading._normalise_exercise("ex99", ["ex01_motion"])
