@@ -37,41 +37,52 @@ def _fresh_rows(world: World, cfg: S.LaserConfig, rng: np.random.Generator):
     return S.laser_rows(world, cfg, rng)
 
 
+def _interleaved(ours, peer, rounds: int, rep: int) -> tuple[float, float, float]:
+    """Medians of ours, of the peer and of their per-round ratio, timed in alternating rounds.
+
+    Alternating keeps a burst of load on the machine from landing on only one side.
+    """
+    a, b = [], []
+    for _ in range(rounds):
+        a.append(median_time(ours, repeat=rep, number=5))
+        b.append(median_time(peer, repeat=max(3, rep // 3)))
+    ratios = [y / x for x, y in zip(a, b, strict=True)]
+    return float(np.median(a)), float(np.median(b)), float(np.median(ratios))
+
+
 def bench_laser(quick: bool) -> list[Result]:
     out = []
-    rep = 5 if quick else 31
+    rounds, rep = (2, 5) if quick else (7, 9)
     for name in ("aisl_lab", "office"):
         w = World(name)
         if name == "office":
             w.set_true_pose([3.0, 1.0, 1.2])
-        ours = median_time(lambda w=w: _fresh_scan(w), repeat=rep, number=5)
-        peer = median_time(lambda w=w: S.laser_ranges_pymunk(w), repeat=max(3, rep // 3))
+        rng = np.random.default_rng(0)
+        cfg = S.LaserConfig.paper()
+        peer_fn = lambda w=w: S.laser_ranges_pymunk(w)  # noqa: E731
+        ours, peer, ratio = _interleaved(lambda w=w: _fresh_scan(w), peer_fn, rounds, rep)
         out.append(
             Result(
                 name=f"sim.laser_scan_682[{name}]",
                 value=ours,
                 peer="pymunk segment_query_first x682",
                 peer_value=peer,
-                ratio=peer / ours,
+                ratio=ratio,
                 goal=">= 8x",
-                met=peer / ours >= 8,
+                met=ratio >= 8,
+                note="ratio: median of per-round ratios",
             )
         )
-        rng = np.random.default_rng(0)
-        cfg = S.LaserConfig.paper()
-        rows = median_time(
-            lambda w=w, cfg=cfg, rng=rng: _fresh_rows(w, cfg, rng), repeat=rep, number=5
-        )
+        rows_fn = lambda w=w, cfg=cfg, rng=rng: _fresh_rows(w, cfg, rng)  # noqa: E731
+        rows, peer, ratio = _interleaved(rows_fn, peer_fn, rounds, rep)
         out.append(
             Result(
                 name=f"sim.laser_rows_682[{name}]",
                 value=rows,
                 peer="pymunk segment_query_first x682",
                 peer_value=peer,
-                ratio=peer / rows,
-                goal=">= 8x",
-                met=peer / rows >= 8,
-                note="cast + noise + filters + packed rows",
+                ratio=ratio,
+                note="cast + noise + filters + packed rows (the peer only casts)",
             )
         )
     return out
