@@ -21,7 +21,15 @@ from scipy.optimize import linear_sum_assignment
 from ..geometry import wrap_angle
 from .kmeans import KMeans, choose_k
 from .objects import LaserObject, ObjectConfig, object_from_points
-from .scan import SegmentConfig, filter_angle, filter_range, rows_to_scan, segment, segment_extent
+from .scan import (
+    Scan,
+    SegmentConfig,
+    filter_angle,
+    filter_range,
+    rows_to_scan,
+    segment,
+    segment_extent,
+)
 from .vision import NAO_HFOV, Detection
 
 __all__ = [
@@ -31,6 +39,7 @@ __all__ = [
     "match_by_bearing",
     "fuse",
     "laser_objects",
+    "scan_objects",
     "perceive",
 ]
 
@@ -230,6 +239,25 @@ def laser_objects(
 ) -> list[LaserObject]:
     """Laser rows → objects: filter, segment, drop walls, k-means, one object per cluster.
 
+    See :func:`scan_objects` for how k is chosen.
+    """
+    cfg = cfg or PerceptionConfig()
+    scan = rows_to_scan(rows)
+    scan = filter_angle(
+        filter_range(scan, cfg.min_range, cfg.max_range), cfg.min_angle, cfg.max_angle
+    )
+    return scan_objects(scan, camera_bearings, cfg)
+
+
+def scan_objects(
+    scan: Scan, camera_bearings: Sequence[float] | None = None, cfg: PerceptionConfig | None = None
+) -> list[LaserObject]:
+    """A (filtered) :class:`~nao_teach.perception.scan.Scan` → objects, sorted by bearing.
+
+    Segments at breakpoints, drops segments longer than ``max_object_size`` (walls), clusters
+    the remaining points with k-means (eqs. 7–8) and turns each cluster into a
+    :class:`~nao_teach.perception.objects.LaserObject`.
+
     Choosing k: when the camera sees objects, k is the camera's count *per laser segment*
     (each segment holds at least one object, and as many as the camera sees within its bearing
     span), so a detection beyond the laser's range or outside its view does not split a laser
@@ -238,10 +266,6 @@ def laser_objects(
     than the segments (objects the laser sees apart are apart).
     """
     cfg = cfg or PerceptionConfig()
-    scan = rows_to_scan(rows)
-    scan = filter_angle(
-        filter_range(scan, cfg.min_range, cfg.max_range), cfg.min_angle, cfg.max_angle
-    )
     segs = [
         s
         for s in segment(scan, cfg.segment)

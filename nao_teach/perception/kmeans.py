@@ -548,7 +548,9 @@ def choose_k(
     for k in k_range:
         if k < 2 or k >= n_distinct:
             continue
-        km = KMeans(k, n_init=n_init, random_state=random_state).fit(X)
+        with warnings.catch_warnings():  # a re-seeded cluster is fine while exploring k
+            warnings.simplefilter("ignore", EmptyClusterWarning)
+            km = KMeans(k, n_init=n_init, random_state=random_state).fit(X)
         s = silhouette_score(X, km.labels_, D)
         if s > best_s:
             best_k, best_s = k, s
