@@ -310,3 +310,16 @@ def test_world_deterministic():
 
     a, b = run(), run()
     assert np.array_equal(a[0], b[0]) and a[1] == b[1] and np.array_equal(a[2], b[2])
+
+
+@pytest.mark.parametrize("name", ["aisl_lab", "aisl_lab_no_obstacle", "office"])
+def test_planned_path_clears_walls_and_landmarks(name):
+    # only obstacles may block the way (avoidance is for them); walls and landmarks never do
+    sc = load_scenario(name)
+    for p in _path_points(sc, step=0.02)[:, :2]:
+        for lm in sc.landmarks:
+            assert lm.shape.distance(p) > ROBOT_RADIUS + 0.05, (lm.id, p)
+        for i, (a, b) in enumerate(sc.walls):
+            ab = b - a
+            t = np.clip(np.dot(p - a, ab) / np.dot(ab, ab), 0, 1)
+            assert np.hypot(*(p - (a + t * ab))) > ROBOT_RADIUS + 0.05, (i, p)
