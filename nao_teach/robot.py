@@ -335,7 +335,6 @@ class Robot:
         if self._camera is None:
             self._camera = vd.subscribeCamera(_SUBSCRIBER, 0, 1, 11, 5)
         img = vd.getImageRemote(self._camera)
-        vd.releaseImage(self._camera)
         if img is None:
             raise RuntimeError("Robot.image: ALVideoDevice returned no image")
         w, h, layers = int(img[0]), int(img[1]), int(img[2])

@@ -134,6 +134,12 @@ def connect(url: str = "sim://aisl_lab", timeout: float = 5.0, **kwargs: Any) ->
     kind, target, port = parse_url(url)
     if kind == "sim":
         return SimSession(target, **kwargs)
+    bad = set(kwargs) - {"call_timeout", "motion_timeout", "fast_laser"}
+    if bad:
+        raise TypeError(
+            f"connect({url!r}): {sorted(bad)} only apply to sim:// sessions (for the simulator "
+            f"served over tcp, give them to `nao-teach serve`, e.g. --seed N)"
+        )
     return TcpSession(target, port, timeout=timeout, **kwargs)
 
 

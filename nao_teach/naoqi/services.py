@@ -1245,7 +1245,9 @@ class SimSession:
     scenario : a shipped name, a path to a JSON file, a dict or a ``Scenario``
     seed : int or None
     backend : an existing backend to wrap instead (``scenario``/``seed`` then ignored)
-    **kwargs : passed to :class:`SimBackend` (``dt``, ``rates``, ``nao_kwargs``)
+    **kwargs : passed to :class:`SimBackend` (``dt``, ``rates``, ``nao_kwargs``; with
+        ``realtime=True, speed=X`` the world runs by itself at X times real time and blocking
+        calls and :meth:`sleep` wait for it)
     """
 
     url: str
@@ -1260,6 +1262,8 @@ class SimSession:
     ) -> None:
         self.backend = backend or SimBackend(scenario, seed=seed, **kwargs)
         self._services = make_services(self.backend)
+        if self.backend.realtime:
+            self.backend.start()  # a live world: the clock runs by itself (close() stops it)
         self.url = f"sim://{self.backend.scenario.name}"
         self._closed = False
 

@@ -510,3 +510,29 @@ def test_backend_checks_its_settings() -> None:
     b = SimBackend("aisl_lab", seed=0)
     with pytest.raises(RuntimeError, match="only in real-time mode"):
         b.start()
+
+
+def test_real_time_backend_runs_by_itself_and_blocking_calls_wait() -> None:
+    s = SimSession("aisl_lab_no_obstacle", seed=0, realtime=True, speed=50.0)
+    try:
+        assert s.service("NaoTeachSim").getSpeed() == 50.0
+        s.sleep(1.0)  # waits for the clock thread
+        t1 = s.time()
+        assert t1 >= 1.0
+        m = s.service("ALMotion")
+        m.moveTo(0.2, 0.0, 0.0)  # blocks until the thread has walked it
+        assert not m.moveIsActive()
+        assert m.getRobotPosition(True)[0] == pytest.approx(0.5, abs=5e-3)
+        assert s.time() >= t1 + 1.9  # 0.2 m at 0.1 m/s
+    finally:
+        s.close()
+    t = s.backend.time
+    import time as _t
+
+    _t.sleep(0.05)
+    assert s.backend.time == t  # the clock stopped with the session
+
+
+def test_connect_tcp_rejects_sim_only_keywords() -> None:
+    with pytest.raises(TypeError, match=r"\['seed'\] only apply to sim://"):
+        nao_teach.connect("tcp://127.0.0.1:9", seed=1)
