@@ -16,11 +16,10 @@ Pure numpy + ``scipy.ndimage.label``; only :func:`save_db` and :func:`load_db` t
 
 from __future__ import annotations
 
-import json
 import math
+import os
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, replace
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -43,6 +42,8 @@ __all__ = [
     "recognise",
     "save_db",
     "load_db",
+    "db_to_dict",
+    "db_from_dict",
     "detections_from_landmark_detected",
 ]
 
@@ -409,12 +410,60 @@ def recognise(
 # -- the database on disk -------------------------------------------------------------------
 
 
-def save_db(db: RecognitionDB, path: str | Path) -> None:
+def db_to_dict(db: RecognitionDB) -> dict:
+    """The database as plain JSON-ready data (dicts, lists, numbers, strings)."""
+    return asdict(db)
+
+
+def db_from_dict(raw: Any, source: str = "<dict>") -> RecognitionDB:
+    """Check and rebuild a database from :func:`db_to_dict`'s data.
+
+    Raises
+    ------
+    ValueError
+        Naming ``source`` (the file) and the field when the data is not a recognition database.
+    """
+    if not isinstance(raw, Mapping):
+        raise ValueError(f"{source}: not a recognition database (expected an object)")
+    if "models" not in raw:
+        raise ValueError(f"{source}: missing field 'models'")
+    models = []
+    for i, m in enumerate(raw["models"]):
+        try:
+            models.append(
+                ObjectModel(
+                    id=int(m["id"]),
+                    hue_hist=tuple(float(x) for x in m["hue_hist"]),
+                    chroma=(float(m["chroma"][0]), float(m["chroma"][1])),
+                    aspect=float(m["aspect"]),
+                    fill=float(m["fill"]),
+                    name=str(m.get("name", "")),
+                    width_m=None if m.get("width_m") is None else float(m["width_m"]),
+                )
+            )
+        except (KeyError, TypeError, ValueError, IndexError) as exc:
+            raise ValueError(f"{source}: models[{i}]: {exc!r}") from None
+    try:
+        bg = tuple(tuple(float(x) for x in c) for c in raw.get("background", ()))
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{source}: background: {exc!r}") from None
+    if any(len(c) != 3 for c in bg):
+        raise ValueError(f"{source}: background: each colour must be [r, g, b]")
+    return RecognitionDB(tuple(models), bg, int(raw.get("version", 1)))
+
+
+# The only two functions of the perception layer that touch a file (json imported here only).
+
+
+def save_db(db: RecognitionDB, path: str | os.PathLike) -> None:
     """Write the recognition database to a JSON file."""
-    Path(path).write_text(json.dumps(asdict(db), indent=1))
+    import json
+
+    with open(path, "w", encoding="utf-8") as fh:
+        json.dump(db_to_dict(db), fh, indent=1)
 
 
-def load_db(path: str | Path) -> RecognitionDB:
+def load_db(path: str | os.PathLike) -> RecognitionDB:
     """Read a recognition database written by :func:`save_db`.
 
     Raises
@@ -422,37 +471,15 @@ def load_db(path: str | Path) -> RecognitionDB:
     ValueError
         Naming the file and the field when the file is not a recognition database.
     """
-    p = Path(path)
+    import json
+
+    src = os.fspath(path)
     try:
-        raw = json.loads(p.read_text())
-    except (OSError, json.JSONDecodeError) as exc:
-        raise ValueError(f"{p}: cannot read a recognition database ({exc})") from None
-    try:
-        models = []
-        for i, m in enumerate(raw["models"]):
-            where = f"models[{i}]"
-            try:
-                models.append(
-                    ObjectModel(
-                        id=int(m["id"]),
-                        hue_hist=tuple(float(x) for x in m["hue_hist"]),
-                        chroma=(float(m["chroma"][0]), float(m["chroma"][1])),
-                        aspect=float(m["aspect"]),
-                        fill=float(m["fill"]),
-                        name=str(m.get("name", "")),
-                        width_m=None if m.get("width_m") is None else float(m["width_m"]),
-                    )
-                )
-            except (KeyError, TypeError, ValueError, IndexError) as exc:
-                raise ValueError(f"{p}: {where}: {exc!r}") from None
-        bg = tuple(tuple(float(x) for x in c) for c in raw.get("background", ()))
-        if any(len(c) != 3 for c in bg):
-            raise ValueError(f"{p}: background: each colour must be [r, g, b]")
-        return RecognitionDB(tuple(models), bg, int(raw.get("version", 1)))
-    except KeyError as exc:
-        raise ValueError(f"{p}: missing field {exc}") from None
-    except TypeError as exc:
-        raise ValueError(f"{p}: not a recognition database ({exc})") from None
+        with open(src, encoding="utf-8") as fh:
+            raw = json.load(fh)
+    except (OSError, ValueError) as exc:
+        raise ValueError(f"{src}: cannot read a recognition database ({exc})") from None
+    return db_from_dict(raw, src)
 
 
 # -- NAOmarks (a real NAO) ------------------------------------------------------------------
