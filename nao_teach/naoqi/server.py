@@ -161,9 +161,10 @@ class SimServer:
         try:
             self.session.listenStandalone(f"tcp://{self.host}:{self.port}")
         except RuntimeError as exc:
+            why = str(exc).split(" [system:", 1)[0].splitlines()[-1].strip()
             raise OSError(
-                f"nao-teach serve: cannot listen on tcp://{self.host}:{self.port}: {exc} "
-                f"(port in use? try --port 0 for a free one)"
+                f"cannot listen on tcp://{self.host}:{self.port}: {why} "
+                f"(port in use? try another --port, or --port 0 for a free one)"
             ) from None
         for name, svc in make_services(self.backend).items():
             self._ids.append(self.session.registerService(name, _adapter(name, svc, qi)))
@@ -176,11 +177,9 @@ class SimServer:
         for ep in self.session.endpoints():
             ep = str(ep)
             if ep.startswith("tcp://"):
-                host, port = ep[len("tcp://") :].rsplit(":", 1)
-                if self.host not in ("0.0.0.0", "::") or host == self.host:
-                    return f"tcp://{self.host}:{port}"
+                port = ep.rsplit(":", 1)[1]  # the bound port (a free one for --port 0)
                 return f"tcp://{self.host}:{port}"
-        raise OSError(f"nao-teach serve: no tcp endpoint among {self.session.endpoints()}")
+        raise OSError(f"no tcp endpoint among {self.session.endpoints()}")
 
     def stop(self, timeout: float = 1.0) -> None:
         """Stop the clock and close the session (bounded by ``timeout`` s)."""

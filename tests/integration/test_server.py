@@ -335,6 +335,21 @@ def test_sigterm_and_sigint_stop_within_2s(serve) -> None:
         assert rc == 0, srv.proc.stderr.read()
 
 
+def test_serve_reports_a_port_in_use(shared_server) -> None:
+    import subprocess
+    import sys
+
+    out = subprocess.run(
+        [sys.executable, "-m", "nao_teach.cli", "serve", "--port", str(shared_server.port)],
+        capture_output=True,
+        text=True,
+        timeout=30,
+    )
+    assert out.returncode == 2
+    assert f"cannot listen on tcp://127.0.0.1:{shared_server.port}" in out.stderr
+    assert "Address already in use" in out.stderr
+
+
 def test_serve_rejects_a_bad_scenario(qi_mod) -> None:
     import subprocess
     import sys
