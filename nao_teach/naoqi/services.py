@@ -539,6 +539,10 @@ class ALMemory(_Service):
             return left if key == SONAR_LEFT_KEY else right
         if key == LANDMARK_KEY:
             return _copy(b.landmark_value())
+        if key == "robotPosture":
+            return b.posture
+        if key == "robotIsWakeUp":
+            return bool(b.awake)
         with b.lock:
             if key not in b.memory:
                 raise NAOqiError(

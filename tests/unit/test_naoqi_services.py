@@ -204,11 +204,13 @@ def test_rest_and_wakeup(s: SimSession) -> None:
     assert s.service("ALRobotPosture").getPosture() == "Crouch"
     with pytest.raises(NAOqiError, match="resting.*wakeUp"):
         m.moveTo(0.1, 0.0, 0.0)
+    assert s.service("ALMemory").getData("robotIsWakeUp") is False
     m.wakeUp()
     assert m.robotIsWakeUp()
     m.moveInit()
     assert s.service("ALRobotPosture").getPosture() == "StandInit"
     m.moveTo(0.1, 0.0, 0.0)
+    assert s.service("ALMemory").getData("robotPosture") == "Stand"
 
 
 # ----------------------------------------------------------------------------- ALNavigation
