@@ -6,7 +6,8 @@
   which ``nao_teach.connect("tcp://...")`` uses on the simulator), same server, same run.
   Goal: >= 30 Hz.
 * ``120 s walk in process``: 120 s of simulated walking through the session calls, with laser
-  and sonar read at 10 Hz (the paper's laser settings) and landmark detections at 5 Hz; its
+  and sonar read at 10 Hz (the paper's laser settings) and landmark detections at 5 Hz, beside
+  the same walk calling World/SimNao/sensors directly (the cost of the NAOqi layer); its
   speed as a multiple of real time
   (goal >= 200x) and the peak resident memory of the process that ran it (goal < 300 MB).
 """
@@ -25,40 +26,76 @@ from nao_teach.bench import Result, median_time
 REPO = Path(__file__).resolve().parents[1]
 
 _WALK = r"""
-import json, math, resource, sys, time
+import json, math, resource, statistics, sys, time
+import numpy as np
 import nao_teach
-duration = float(sys.argv[1])
-s = nao_teach.connect("sim://aisl_lab_no_obstacle", seed=0)
-motion, mem = s.service("ALMotion"), s.service("ALMemory")
-s.service("ALSonar").subscribe("bench")
-s.service("ALLandMarkDetection").subscribe("bench")
-# the paper's laser settings (Table 3), as the mission uses them
-s.service("ALLaser").setDetectingLength(20, 1500)
-s.service("ALLaser").setOpeningAngle(-math.pi / 2, math.pi / 2)
+from nao_teach.sim import sensors as S
+from nao_teach.sim.nao import SimNao
+from nao_teach.sim.world import World
+
+duration, reps = float(sys.argv[1]), int(sys.argv[2])
 LASER = "Device/Laser/Value"
 L = "Device/SubDeviceList/US/Left/Sensor/Value"
 R = "Device/SubDeviceList/US/Right/Sensor/Value"
-t0 = time.perf_counter()
-k = 0
-while s.time() < duration - 1e-9:
-    # a slow slalom that stays inside the room: forward, turning back and forth
-    motion.move(0.06, 0.0, 0.25 * math.sin(0.2 * s.time()))
-    rows = mem.getData(LASER)
-    left, right = mem.getData(L), mem.getData(R)
-    if k % 2 == 0:
-        marks = mem.getData("LandmarkDetected")
-    s.sleep(0.1)
-    k += 1
-wall = time.perf_counter() - t0
+
+
+def session_walk():
+    s = nao_teach.connect("sim://aisl_lab_no_obstacle", seed=0)
+    motion, mem = s.service("ALMotion"), s.service("ALMemory")
+    s.service("ALSonar").subscribe("bench")
+    s.service("ALLandMarkDetection").subscribe("bench")
+    # the paper's laser settings (Table 3), as the mission uses them
+    s.service("ALLaser").setDetectingLength(20, 1500)
+    s.service("ALLaser").setOpeningAngle(-math.pi / 2, math.pi / 2)
+    t0 = time.perf_counter()
+    k = 0
+    while s.time() < duration - 1e-9:
+        # a slow slalom: forward, turning back and forth (it meets walls too)
+        motion.move(0.06, 0.0, 0.25 * math.sin(0.2 * s.time()))
+        rows = mem.getData(LASER)
+        left, right = mem.getData(L), mem.getData(R)
+        if k % 2 == 0:
+            marks = mem.getData("LandmarkDetected")
+        s.sleep(0.1)
+        k += 1
+    return time.perf_counter() - t0, s.time(), k
+
+
+def direct_walk():
+    # the same walk on World / SimNao / sensors directly: the session's peer
+    w = World("aisl_lab_no_obstacle", seed=0)
+    nao = SimNao(w)
+    rng = np.random.default_rng(0)
+    cfg = S.LaserConfig.paper()
+    cam = S.CameraModel()
+    t0 = time.perf_counter()
+    k = 0
+    while w.time < duration - 1e-9:
+        nao.move(0.06, 0.0, 0.25 * math.sin(0.2 * w.time))
+        S.laser_rows(w, cfg, rng)
+        S.sonar(w, rng)
+        if k % 2 == 0:
+            S.landmark_detected_value(w, cam, w.time, rng, X_WR=nao.odometry())
+        nao.step(0.1)
+        k += 1
+    return time.perf_counter() - t0
+
+
+sess, direct = [], []
+for _ in range(reps):
+    wall, sim, k = session_walk()
+    sess.append(wall)
+    direct.append(direct_walk())
 rss_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-print(json.dumps({"wall": wall, "sim": s.time(), "rss_mb": rss_mb, "periods": k}))
+print(json.dumps({"wall": statistics.median(sess), "direct": statistics.median(direct),
+                  "sim": sim, "rss_mb": rss_mb, "periods": k}))
 """
 
 
-def _walk(duration: float) -> dict:
+def _walk(duration: float, reps: int) -> dict:
     env = dict(os.environ, QI_LOG_LEVEL="error", MPLBACKEND="Agg")
     out = subprocess.run(
-        [sys.executable, "-c", _WALK, str(duration)],
+        [sys.executable, "-c", _WALK, str(duration), str(reps)],
         capture_output=True,
         text=True,
         cwd=REPO,
@@ -144,7 +181,7 @@ def _laser(quick: bool) -> list[Result]:
 
 def run(quick: bool = False) -> list[Result]:
     duration = 30.0 if quick else 120.0
-    w = _walk(duration)
+    w = _walk(duration, 1 if quick else 3)
     speed = w["sim"] / w["wall"]
     out = [
         Result(
@@ -155,7 +192,15 @@ def run(quick: bool = False) -> list[Result]:
             ratio=speed,
             goal=">= 200x real time",
             met=speed >= 200,
-            note=f"{w['periods']} periods",
+            note=f"{w['periods']} periods through the session calls",
+        ),
+        Result(
+            name=f"{duration:.0f} s walk, World/SimNao/sensors directly",
+            value=w["direct"],
+            peer="the session walk",
+            peer_value=w["wall"],
+            ratio=w["wall"] / w["direct"],
+            note="ratio = session / direct: the cost of the NAOqi layer",
         ),
         Result(
             name=f"{duration:.0f} s walk: peak memory (process RSS)",
