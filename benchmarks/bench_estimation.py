@@ -90,9 +90,14 @@ def run(quick: bool = False) -> list[Result]:
     xo, Po, _ = ours()
     assert np.allclose(fp.x.ravel(), xo, atol=1e-9) and np.allclose(fp.P, Po, atol=1e-9)
 
-    t_ours = median_time(ours, repeat=repeat, number=number)
-    t_class = median_time(ours_class, repeat=repeat, number=number)
-    t_peer = median_time(peer, repeat=repeat, number=number)
+    # interleaved rounds, best median of each: other processes on the machine disturb ours and
+    # the peer's alike, and the least disturbed round is the most faithful figure
+    rounds = 1 if quick else 3
+    t_ours = t_class = t_peer = float("inf")
+    for _ in range(rounds):
+        t_ours = min(t_ours, median_time(ours, repeat=repeat, number=number))
+        t_class = min(t_class, median_time(ours_class, repeat=repeat, number=number))
+        t_peer = min(t_peer, median_time(peer, repeat=repeat, number=number))
     goal = 1e-4
     return [
         Result(

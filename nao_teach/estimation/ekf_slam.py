@@ -140,8 +140,9 @@ def _state(x: ArrayLike, P: ArrayLike) -> tuple[Array, Array]:
         raise ValueError(f"P: expected shape ({x.size}, {x.size}), got {P.shape}")
     # cheap O(n²) guards (a full PD test would cost more than the update): a sum is NaN/inf
     # if any entry is; a covariance has a non-negative diagonal and is symmetric
-    with np.errstate(invalid="ignore", over="ignore"):  # inf − inf: we report it ourselves
-        sx, sP = float(x.sum()), float(P.sum())
+    # sums of |·| (not of ·): inf − inf would make a NaN *and* a RuntimeWarning; an errstate
+    # context to silence it costs more than the extra abs
+    sx, sP = float(np.abs(x).sum()), float(np.abs(P).sum())
     if not math.isfinite(sx):
         raise ValueError("x: contains NaN or inf")
     if not math.isfinite(sP):
