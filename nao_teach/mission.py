@@ -105,8 +105,9 @@ class MissionConfig:
         unambiguously in the gate of a mapped landmark (the laser sees 180°, the camera 61°)
     calibrate_odometry, calibration_prior_m : learn the walk's systematic error per metre
         while two landmarks fix the pose (:class:`OdometryCalibration`)
-    obstacle_window : laser objects nearer than this and within ±``obstacle_halfwidth`` of the
-        path ahead count as "an obstacle in the way" (VFH mode) [m]
+    vfh_way_halfwidth, vfh_hold_steps, vfh_lookahead : VFH mode takes over when a sector
+        within ±``vfh_way_halfwidth`` [rad] of the follower's way is blocked, keeps it for
+        ``vfh_hold_steps`` periods after, and aims at the path ``vfh_lookahead`` [m] ahead
     follower, reflex, vfh : settings of the PI path follower, the reflex and VFH+
     """
 
@@ -136,9 +137,10 @@ class MissionConfig:
     confirm_distance: float = 0.1
     track_unlabelled: bool = True
     calibrate_odometry: bool = True
-    calibration_prior_m: float = 0.5
-    obstacle_window: float = 0.8
-    obstacle_halfwidth: float = 0.35
+    calibration_prior_m: float = 0.3
+    vfh_way_halfwidth: float = 0.15
+    vfh_hold_steps: int = 15
+    vfh_lookahead: float = 0.6
     follower: PathFollowerConfig = PathFollowerConfig()
     reflex: AvoidanceConfig = AvoidanceConfig()
     vfh: VFHConfig = VFHConfig()
@@ -514,41 +516,57 @@ class _SLAM:
 
 
 class OdometryCalibration:
-    """Online estimate of the walk's systematic error per metre walked (beyond the paper).
+    """Online estimate of the walk's systematic errors (beyond the paper).
 
-    A NAO's walk errs systematically (it curves, its strides are a few per cent off); with one
-    landmark in view the EKF cannot tell a heading error from a sideways one, and an unmodelled
-    curve drives exactly that blind direction. While two or more landmarks fix the whole pose,
-    the corrections the updates make, expressed in R per metre walked, estimate the bias
-    ``c = Σ (EKF increment - odometry increment) / (Σ d + prior_m)`` (3,); later increments
-    are corrected by ``c · d``. ``prior_m=None`` switches it off.
+    A NAO's walk errs systematically: it curves (heading drift per metre walked), its strides
+    and turns are a few per cent off. With one landmark in view the EKF cannot tell a heading
+    error from a sideways one, and an unmodelled curve drives exactly that blind direction.
+    While two or more landmarks fix the whole pose, the corrections the updates make to each
+    odometry increment (in R) are regressed, with a ridge prior, on the distance walked ``d``
+    (for x, y and θ) and on the angle turned ``dθ`` (for θ): ``Δx ≈ b_x d``, ``Δy ≈ b_y d``,
+    ``Δθ ≈ b_θ d + s_θ dθ``. Later increments are corrected by those amounts.
+    ``prior_m=None`` switches it off.
     """
 
-    def __init__(self, prior_m: float | None = 0.5) -> None:
+    def __init__(self, prior_m: float | None = 0.3, prior_rad: float = 0.5) -> None:
         self.enabled = prior_m is not None
         self.prior_m = float(prior_m or 0.0)
-        self.total = np.zeros(3)
-        self.distance = 0.0
+        self.prior_rad = float(prior_rad)
+        self.sd = np.zeros(2)  # Σ d·Δx, Σ d·Δy (per-metre fits use Σ d² ≈ d·Σd)
+        self.dd = 0.0  # Σ d²
+        self.A = np.zeros((2, 2))  # normal equations of Δθ on [d, dθ]
+        self.b = np.zeros(2)
 
     @property
     def bias(self) -> Array:
-        """Correction per metre walked ``[dx, dy, dθ]`` in R (m/m, m/m, rad/m)."""
-        return self.total / (self.distance + self.prior_m) if self.distance > 0 else np.zeros(3)
+        """``[b_x, b_y, b_θ, s_θ]``: m/m, m/m, rad/m and rad/rad."""
+        if not self.enabled or self.dd == 0.0:
+            return np.zeros(4)
+        bxy = self.sd / (self.dd + self.prior_m * 0.01)  # prior: prior_m metres in 1 cm steps
+        A = self.A + np.diag([self.prior_m * 0.01, self.prior_rad * 0.05])
+        bth = np.linalg.solve(A, self.b)
+        return np.array([bxy[0], bxy[1], bth[0], bth[1]])
 
     def correct(self, delta_R: Array) -> Array:
+        delta = np.asarray(delta_R, dtype=float)
         if not self.enabled:
-            return np.asarray(delta_R, dtype=float)
-        d = float(np.hypot(delta_R[0], delta_R[1]))
-        return np.asarray(delta_R, dtype=float) + self.bias * d
+            return delta
+        d = float(np.hypot(delta[0], delta[1]))
+        b = self.bias
+        return delta + np.array([b[0] * d, b[1] * d, b[2] * d + b[3] * delta[2]])
 
     def learn(self, delta_raw: Array, delta_est: Array) -> None:
-        d = float(np.hypot(delta_raw[0], delta_raw[1]))
-        if not self.enabled or d < 1e-4:
+        if not self.enabled:
             return
-        diff = np.asarray(delta_est, dtype=float) - np.asarray(delta_raw, dtype=float)
+        raw = np.asarray(delta_raw, dtype=float)
+        d = float(np.hypot(raw[0], raw[1]))
+        diff = np.asarray(delta_est, dtype=float) - raw
         diff[2] = float(wrap_angle(diff[2]))
-        self.total += diff
-        self.distance += d
+        self.sd += d * diff[:2]
+        self.dd += d * d
+        u = np.array([d, raw[2]])
+        self.A += np.outer(u, u)
+        self.b += u * diff[2]
 
 
 def _chi2_2dof(prob: float) -> float:
@@ -652,6 +670,7 @@ def run_mission(
         _open_loop_plan(path, float(start[2]), cfg.u0, 0.3) if cfg.controller == "open_loop" else []
     )
     plan_i, plan_t = 0, 0.0
+    vfh_hold, vfh_active, vfh_events = 0, False, 0
     calib = OdometryCalibration(cfg.calibration_prior_m if cfg.calibrate_odometry else None)
 
     times, est, covs, odo_w, truth, cmds = [], [], [], [], [], []
@@ -662,16 +681,15 @@ def run_mission(
     last_seen_step: dict[int, int] = {}
     min_clear = float("inf")
 
-    def record(cmd):
+    def record():
+        # Truth, odometry and estimate of the same instant (before this period's move).
         times.append((session.time() if hasattr(session, "time") else 0.0) - t0)
         est.append(slam.x[:3].copy())
         covs.append(slam.P[:3, :3].copy())
         odo_w.append(compose(start, between(odo0, odo_prev)))
         if sim is not None:
             truth.append(np.asarray(sim.getTruePose(), dtype=float))
-        cmds.append(np.asarray(cmd, dtype=float))
 
-    record((0.0, 0.0, 0.0))
     for k in range(max_steps):
         # -- odometry → EKF predict (eq. 2)
         odo = robot.odometry()
@@ -694,6 +712,8 @@ def run_mission(
             if slam.updates - n_upd >= 2:
                 calib.learn(delta, between(x_before, slam.x[:3]))
         X_est = slam.x[:3].copy()
+        record()
+        cmds.append(np.zeros(3))  # replaced by the command once chosen
         left, right = robot.sonar()
         min_clear = min(min_clear, left, right)
         # -- controller (or the open-loop plan), avoidance
@@ -726,12 +746,23 @@ def run_mission(
                 cmd = rc
                 follower.reset()
         elif cfg.avoidance == "vfh" and cfg.controller == "pi":
-            ahead = _in_the_way(per, cfg)
-            if ahead:
-                la = _lookahead_point(path, err.s + 0.5)
+            # The follower's way (its heading and its direction of motion) blocked in the
+            # histogram → VFH+ steers toward a point ahead on the path, and keeps steering for
+            # a short hold so the follower does not cut back into the obstacle.
+            vfh.assess(per.points)
+            ways = [0.0]
+            if math.hypot(cmd[0], cmd[1]) > 1e-3:
+                ways.append(math.atan2(cmd[1], cmd[0]))
+            if any(vfh.is_blocked(w, cfg.vfh_way_halfwidth) for w in ways):
+                vfh_hold = cfg.vfh_hold_steps
+                vfh_events += 1 if not vfh_active else 0
+            vfh_active = vfh_hold > 0
+            if vfh_active:
+                vfh_hold -= 1
+                la = _lookahead_point(path, err.s + cfg.vfh_lookahead)
                 rel = la - X_est[:2]
                 target = float(wrap_angle(np.arctan2(rel[1], rel[0]) - X_est[2]))
-                cmd = vfh.command(per.points, target)
+                cmd = vfh.command(per.points, target, assessed=True)
                 follower.reset()
         if (
             cfg.stop_at_last_landmark
@@ -743,9 +774,8 @@ def run_mission(
             message = f"every landmark mapped ({sorted(ids_expected)}); stopping (paper Fig. 7)"
             break
         # -- move
-        robot.move(*cmd)
+        cmds[-1] = np.asarray(robot.move(*cmd), dtype=float)
         session.sleep(T)
-        record(cmd)
     else:
         X_est = slam.x[:3]
         rest = float(np.hypot(*(X_est[:2] - path[-1])))
@@ -759,8 +789,9 @@ def run_mission(
     odo = robot.odometry()
     delta = between(odo_prev, odo)
     odo_prev = odo
-    slam.predict(delta, odometry_noise(delta, cfg))
-    record((0.0, 0.0, 0.0))
+    slam.predict(calib.correct(delta), odometry_noise(delta, cfg))
+    record()
+    cmds.append(np.zeros(3))
 
     means, lcovs = slam.landmarks()
     result = MissionResult(
@@ -783,7 +814,7 @@ def run_mission(
         },
         collisions=int(sim.getCollisions()) if sim is not None else 0,
         objects_moved=int(sim.getObjectsMoved()) if sim is not None else 0,
-        avoid_events=int(reflex.total_triggers),
+        avoid_events=int(reflex.total_triggers) + vfh_events,
         updates=slam.updates,
         rejected=slam.rejected,
         nis=slam.nis,
@@ -791,14 +822,6 @@ def run_mission(
     )
     result.metrics = mission_metrics(result)
     return result
-
-
-def _in_the_way(per: Perception, cfg: MissionConfig) -> bool:
-    """An unlabelled laser object (an obstacle) within the window, near the way ahead."""
-    for c, r in zip(per.obstacles, per.obstacle_radii, strict=True):
-        if 0.0 < c[0] < cfg.obstacle_window and abs(c[1]) < cfg.obstacle_halfwidth + r:
-            return True
-    return False
 
 
 def _lookahead_point(path: Array, s: float) -> Array:
