@@ -1,0 +1,199 @@
+"""The mission loop of paper Fig. 7 in the simulator, through the NAOqi-shaped session.
+
+Targets of the mission issue on fixed seeds (the 20-seed figures are in
+benchmarks/bench_mission.py): the closed loop reaches the goal within 0.10 m, the open-loop goal
+error is at least 3x the closed-loop one, no collision with obstacles, estimation RMSE <= 0.05 m,
+mean NEES inside the 95 % chi-square bounds; every shipped scenario runs to an end; an
+unreachable goal ends with a clear report; student functions plug into the running loop.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.stats import chi2
+
+from nao_teach.mission import MissionConfig, MissionSteps, reference_path, run_mission
+from nao_teach.naoqi.services import SimSession
+from nao_teach.sim.world import load_scenario, scenario_names
+
+pytestmark = pytest.mark.timeout(240)
+
+SEEDS = (0, 1)
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _run(scenario, seed, **cfg):
+    scen = load_scenario(scenario)
+    session = SimSession(scen, seed=seed)
+    try:
+        return run_mission(session, scenario=scen, config=MissionConfig(**cfg), seed=seed)
+    finally:
+        session.close()
+
+
+@pytest.fixture(scope="module")
+def runs():
+    free = load_scenario("aisl_lab").without_obstacles()
+    out = {}
+    for seed in SEEDS:
+        out["closed", seed] = _run(free, seed)
+        out["open", seed] = _run(free, seed, controller="open_loop", slam=False, avoidance="none")
+        out["vfh", seed] = _run("aisl_lab", seed, avoidance="vfh")
+    out["reflex", 0] = _run("aisl_lab", 0, avoidance="reflex")
+    return out
+
+
+# ----------------------------------------------------------------------------- targets
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_closed_loop_reaches_the_goal(runs, seed):
+    r = runs["closed", seed]
+    assert r.status == "goal", r.message
+    m = r.metrics
+    assert m["reached_goal"] and m["goal_error_m"] <= 0.10
+    assert m["estimation_rmse_m"] <= 0.05
+    assert m["collisions"] == 0
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_nees_inside_chi2_bounds(runs, seed):
+    r = runs["closed", seed]
+    lo, hi = chi2.ppf([0.025, 0.975], df=3)
+    assert lo <= r.metrics["nees_mean"] <= hi
+    # The landmark map is right too (2 landmarks of aisl_lab, within 3 cm).
+    for lid, m in r.landmarks.items():
+        assert np.hypot(*(m - r.true_landmarks[lid])) < 0.03
+
+
+def test_open_loop_error_is_3x_the_closed_loop_one(runs):
+    open_err = np.mean([runs["open", s].metrics["goal_error_m"] for s in SEEDS])
+    closed_err = np.mean([runs["closed", s].metrics["goal_error_m"] for s in SEEDS])
+    assert open_err >= 3 * closed_err, (open_err, closed_err)
+
+
+@pytest.mark.parametrize("key", [("vfh", 0), ("vfh", 1), ("reflex", 0)])
+def test_obstacle_runs_do_not_collide(runs, key):
+    r = runs[key]
+    assert r.metrics["collisions"] == 0
+    assert r.metrics["objects_moved"] == 0
+    assert r.avoid_events >= 1  # the obstacle was in the way and avoidance acted
+    assert r.status == "goal", r.message
+    assert r.metrics["goal_error_m"] <= 0.15
+
+
+def test_result_arrays_are_consistent(runs):
+    r = runs["closed", 0]
+    n = len(r.times)
+    assert r.est_path.shape == (n, 3) and r.true_path.shape == (n, 3)
+    assert r.est_cov.shape == (n, 3, 3) and r.commands.shape == (n, 3)
+    assert np.all(np.diff(r.times) > 0)
+    assert np.allclose(r.reference, reference_path(load_scenario("aisl_lab")))
+    # Commands respect NAO's walk limits.
+    assert np.all(np.abs(r.commands) <= np.array([0.1, 0.07, 0.5]) + 1e-9)
+
+
+# ---------------------------------------------------------------- every scenario, budgets
+
+
+@pytest.mark.parametrize("name", scenario_names())
+def test_mission_runs_to_an_end_on_every_shipped_scenario(name):
+    scen = load_scenario(name)
+    big = len(reference_path(scen)) > 3
+    r = _run(scen, 0, avoidance="vfh", max_time=60.0 if big else None)
+    assert r.status in ("goal", "timeout", "stuck"), r.message
+    assert r.message
+    assert r.times[-1] <= (60.0 if big else 3 * 2.7 / 0.1 + 30) + 1.0
+    assert set(r.metrics) >= {"reached_goal", "goal_error_m", "nees_mean", "collisions"}
+    if not big:
+        assert r.status == "goal" and r.metrics["collisions"] == 0
+
+
+def test_unreachable_goal_ends_with_a_clear_report():
+    # The goal sits inside a closed box: no way in. The loop must stop on its budget (or
+    # when boxed in) and say so, never walk for ever.
+    box = [
+        [[2.6, -0.4], [3.4, -0.4]],
+        [[3.4, -0.4], [3.4, 0.4]],
+        [[3.4, 0.4], [2.6, 0.4]],
+        [[2.6, 0.4], [2.6, -0.4]],
+    ]
+    scen = load_scenario(
+        {
+            "name": "unreachable",
+            "walls": [
+                [[0.0, -1.0], [4.0, -1.0]],
+                [[4.0, -1.0], [4.0, 1.0]],
+                [[4.0, 1.0], [0.0, 1.0]],
+                [[0.0, 1.0], [0.0, -1.0]],
+                *box,
+            ],
+            "landmarks": [{"id": 1, "shape": "circle", "center": [1.5, 0.5], "radius": 0.06}],
+            "obstacles": [],
+            "robot": {"start": [0.3, 0.0, 0.0]},
+            "goal": [3.0, 0.0, 0.0],
+        }
+    )
+    for avoidance in ("reflex", "vfh"):
+        r = _run(scen, 0, avoidance=avoidance, max_time=40.0)
+        assert r.status in ("timeout", "stuck"), (avoidance, r.status, r.message)
+        assert "unreachable" in r.message or "not reached" in r.message
+        assert r.times[-1] <= 41.0
+        assert not r.metrics["reached_goal"]
+        assert r.metrics["collisions"] == 0
+
+
+def test_bad_config_is_a_clear_error():
+    with pytest.raises(ValueError, match="controller"):
+        MissionConfig(controller="fly")
+    with pytest.raises(ValueError, match="avoidance"):
+        MissionConfig(avoidance="pray")
+    with pytest.raises(TypeError, match="predict"):
+        MissionSteps(predict=42)
+
+
+# ------------------------------------------------------------------- student plug-ins
+
+
+def _load(name):
+    path = ROOT / "solutions" / f"{name}.py"
+    if not path.exists():
+        pytest.skip(f"{path} not there yet")
+    spec = importlib.util.spec_from_file_location(f"sol_{name}", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_exercise_functions_plug_into_the_loop():
+    ex05, ex06, ex07 = _load("ex05_ekf_slam"), _load("ex06_pi"), _load("ex07_avoidance")
+    steps = MissionSteps(
+        predict=ex05.predict,
+        update=ex05.update,
+        add_landmark=ex05.add_landmark,
+        pi_step=ex06.pi_step,
+        avoid=ex07.avoid,
+    )
+    scen = load_scenario("aisl_lab")
+    session = SimSession(scen, seed=0)
+    r = run_mission(session, scenario=scen, config=MissionConfig(avoidance="reflex"), steps=steps)
+    assert r.status == "goal", r.message
+    assert r.metrics["goal_error_m"] <= 0.15 and r.metrics["collisions"] == 0
+
+
+def test_a_broken_student_step_shows_in_the_result():
+    # A PI step that never commands anything: the robot stands still and the budget ends it.
+    steps = MissionSteps(pi_step=lambda e, s, kp, Ti, T, eps, u0: (0.0, s + e))
+    r = _run_with_steps(steps, max_time=15.0)
+    assert r.status == "timeout" and "not reached" in r.message
+    assert r.metrics["goal_error_m"] > 2.0
+
+
+def _run_with_steps(steps, **cfg):
+    scen = load_scenario("aisl_lab").without_obstacles()
+    session = SimSession(scen, seed=0)
+    return run_mission(session, scenario=scen, config=MissionConfig(**cfg), steps=steps)
