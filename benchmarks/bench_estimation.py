@@ -8,6 +8,8 @@ linearisation, measured in the same run.
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from nao_teach.bench import Result, median_time
@@ -29,6 +31,17 @@ def _problem(seed: int = 0):
     j = 7
     z = range_bearing(es.motion_odometry(x[:3], delta), x[es.landmark_slice(j)]) + [0.05, 0.01]
     return x, P, delta, Q, R, j, z
+
+
+def _cpu_time(fn, repeat: int, number: int) -> float:
+    """Best per-call CPU time of ``fn`` (process_time: not inflated while other processes run)."""
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.process_time()
+        for _ in range(number):
+            fn()
+        best = min(best, (time.process_time() - t0) / number)
+    return best
 
 
 def run(quick: bool = False) -> list[Result]:
@@ -98,6 +111,14 @@ def run(quick: bool = False) -> list[Result]:
         t_ours = min(t_ours, median_time(ours, repeat=repeat, number=number))
         t_class = min(t_class, median_time(ours_class, repeat=repeat, number=number))
         t_peer = min(t_peer, median_time(peer, repeat=repeat, number=number))
+    cpu = {
+        k: _cpu_time(f, 5, number)
+        for k, f in (("ours", ours), ("class", ours_class), ("peer", peer))
+    }
+    cpu_note = (
+        f"CPU time best of 5: ours {cpu['ours'] * 1e6:.0f} us, class {cpu['class'] * 1e6:.0f} us, "
+        f"filterpy {cpu['peer'] * 1e6:.0f} us"
+    )
     goal = 1e-4
     return [
         Result(
@@ -108,7 +129,7 @@ def run(quick: bool = False) -> list[Result]:
             ratio=t_peer / t_ours,
             goal="<= 0.1 ms median",
             met=t_ours <= goal,
-            note="functional core; same result as filterpy to 1e-9",
+            note="functional core; same result as filterpy to 1e-9; " + cpu_note,
         ),
         Result(
             name="EKFSLAM.predict_odometry+update_landmark, 20 lm",

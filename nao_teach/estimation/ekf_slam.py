@@ -140,9 +140,9 @@ def _state(x: ArrayLike, P: ArrayLike) -> tuple[Array, Array]:
         raise ValueError(f"P: expected shape ({x.size}, {x.size}), got {P.shape}")
     # cheap O(n²) guards (a full PD test would cost more than the update): a sum is NaN/inf
     # if any entry is; a covariance has a non-negative diagonal and is symmetric
-    # sums of |·| (not of ·): inf − inf would make a NaN *and* a RuntimeWarning; an errstate
-    # context to silence it costs more than the extra abs
-    sx, sP = float(np.abs(x).sum()), float(np.abs(P).sum())
+    # sums of squares (BLAS dots): NaN/inf in any entry makes them non-finite, and unlike a
+    # plain sum they cannot meet inf − inf (which would also raise a RuntimeWarning)
+    sx, sP = float(x @ x), float(np.vdot(P, P))
     if not math.isfinite(sx):
         raise ValueError("x: contains NaN or inf")
     if not math.isfinite(sP):
@@ -185,11 +185,10 @@ def _predict_robot_block(x: Array, P: Array, pose_new: Array, F_x: Array, Q_W: A
     x_new[:3] = pose_new
     # F_x = I + [f02, f12] in column 2: F P Fᵀ is two row and two column axpys
     f02, f12 = float(F_x[0, 2]), float(F_x[1, 2])
+    f = np.array([f02, f12])
     P_new = P.copy()
-    P_new[0] += f02 * P[2]
-    P_new[1] += f12 * P[2]
-    P_new[:, 0] += f02 * P_new[:, 2]
-    P_new[:, 1] += f12 * P_new[:, 2]
+    P_new[:2] += f[:, None] * P[2]  # rows: F P
+    P_new[:, :2] += P_new[:, 2:3] * f  # columns: (F P) Fᵀ
     Prr = P_new[:3, :3] + Q_W
     P_new[:3, :3] = 0.5 * (Prr + Prr.T)  # summation order differs by a rounding between sides
     return x_new, P_new
@@ -223,11 +222,10 @@ def predict_odometry(
     f02, f12 = -s * dx - c * dy, c * dx - s * dy  # F_x = I + these in column 2
     F_u = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
     Q_W = F_u @ Q @ F_u.T
+    f = np.array([f02, f12])
     P_new = P.copy()
-    P_new[0] += f02 * P[2]
-    P_new[1] += f12 * P[2]
-    P_new[:, 0] += f02 * P_new[:, 2]
-    P_new[:, 1] += f12 * P_new[:, 2]
+    P_new[:2] += f[:, None] * P[2]  # rows: F P
+    P_new[:, :2] += P_new[:, 2:3] * f  # columns: (F P) Fᵀ
     Prr = P_new[:3, :3] + Q_W
     P_new[:3, :3] = 0.5 * (Prr + Prr.T)  # summation order differs by a rounding between sides
     return x_new, P_new
@@ -577,22 +575,19 @@ def _correct(x, P, nu, S, PHt, joseph=False, H=None, R=None):
             if not s11 > 0.0:
                 raise ValueError("S = H P Hᵀ + R: not positive definite")
             l11 = math.sqrt(s11)
-            u0 = PHt[:, 0] / l11
-            w0 = float(nu[0]) / l11
-            x_new = x + u0 * w0
-            P_new = P - u0[:, None] * u0
-            nis = w0 * w0
+            U = PHt / l11
+            w_ = np.array([float(nu[0]) / l11])
         else:
             l11, l21, l22 = _chol2(S)
-            u0 = PHt[:, 0] / l11
-            u1 = (PHt[:, 1] - l21 * u0) / l22
-            w0 = float(nu[0]) / l11
-            w1 = (float(nu[1]) - l21 * w0) / l22
-            x_new = x + u0 * w0 + u1 * w1
-            P_new = P - (u0[:, None] * u0 + u1[:, None] * u1)
-            nis = w0 * w0 + w1 * w1
+            i11, i22 = 1.0 / l11, 1.0 / l22
+            i21 = -l21 * i11 * i22
+            U = PHt @ np.array([[i11, i21], [0.0, i22]])  # P Hᵀ L⁻ᵀ
+            n0, n1 = float(nu[0]), float(nu[1])
+            w_ = np.array([n0 * i11, i21 * n0 + i22 * n1])  # L⁻¹ ν
+        x_new = x + U @ w_
         x_new[2] = _wrap(x_new[2])
-        return x_new, P_new, nis
+        # U @ U.T is computed by BLAS syrk (numpy spots the A Aᵀ pattern): exactly symmetric
+        return x_new, P - U @ U.T, float(w_ @ w_)
     try:
         L = np.linalg.cholesky(S)
     except np.linalg.LinAlgError:
