@@ -201,9 +201,11 @@ class TcpService:
         sess = self._session
         blocking = method in BLOCKING_CALLS
 
-        def invoke(*args: Any, _timeout: float | None = None) -> Any:
+        def invoke(*args: Any, _timeout: float | None = None, _async: bool = False) -> Any:
             limit = _timeout or (sess.motion_timeout if blocking else sess.call_timeout)
             args = tuple(_plain(a) for a in args)
+            if _async:  # qi's own idiom: the caller gets the qi.Future and owns the wait
+                return remote(*args, _async=True)
             try:
                 fut = remote(*args, _async=True)
             except RuntimeError as exc:

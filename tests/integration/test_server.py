@@ -279,6 +279,9 @@ def test_client_errors_are_clean_naoqi_errors(shared_server) -> None:
         assert str(ei.value) == "ALLaser.setOpeningAngle: angle -3.0 outside [-2.356, 2.092]"
         with pytest.raises(NAOqiError, match="not offered"):
             s.service("ALTextToSpeech")
+        # qi's _async idiom passes through: a future
+        fut = s.service("ALMotion").getRobotPosition(True, _async=True)
+        assert len(fut.value(3000)) == 3
         # numpy arguments are converted for libqi
         assert s.service("ALNavigation").getSecurityDistance() == pytest.approx(0.3)
         s.service("ALNavigation").setSecurityDistance(np.float64(0.3))
