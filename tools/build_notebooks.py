@@ -1037,12 +1037,513 @@ print(f"after 20 range updates: yours {np.round(x[:2], 4)}  filterpy {np.round(f
     ]
 
 
+# =============================================================================== 05 EKF-SLAM
+def nb_05() -> list:
+    return [
+        md(
+            r"""
+# 05 · EKF-SLAM: the map and the pose, together
+
+**Objectives**
+
+* stack the robot pose and the landmarks in one state and write EKF-SLAM's four steps — predict,
+  observe, add a landmark, update (paper eqs. 1–6) — **exercise 05**;
+* read covariance ellipses and the cross-covariances that let an old landmark correct the pose;
+* check a filter's consistency with NEES and NIS;
+* reproduce paper Figs. 8–9 in the simulated room, then run on the real MRCLAM data set.
+"""
+        ),
+        setup("ex05_ekf_slam"),
+        md(
+            r"""
+## State and equations
+
+$x = [x, y, \theta, m_{1x}, m_{1y}, \dots]$ in W, covariance $P$. A measurement of landmark $j$
+is a range and a bearing (eq. 1):
+
+$$
+z = h(x) + v =
+\begin{bmatrix} \sqrt{q} \\ \operatorname{atan2}(d_y, d_x) - \theta \end{bmatrix} + v,
+\qquad d = m_j - [x, y]^\top,\; q = d^\top d,\; v \sim \mathcal N(0, R)
+$$
+
+Predict with the odometry increment $\delta$ (exercise 01's $F_x$, $F_u$; eq. 2):
+$P_{rr} \leftarrow F_x P_{rr} F_x^\top + F_u Q F_u^\top$, $P_{rm} \leftarrow F_x P_{rm}$.
+Update (eqs. 3–6):
+
+$$
+\nu = z - h(\hat x)\ (\text{bearing wrapped}),\quad Z = H P H^\top + R,\quad
+K = P H^\top Z^{-1},\quad \hat x \leftarrow \hat x + K\nu,\quad P \leftarrow P - K Z K^\top
+$$
+
+**The paper's eq. 4 omits the inverse** — $K = P H^\top Z$ has the wrong units and diverges.
+Q is process noise and R measurement noise, as in filterpy (Probabilistic Robotics swaps them).
+
+### Your turn — exercise 05
+
+`predict(x, P, delta_R, Q)`, `observe(x, j) -> (z_hat, H)`, `add_landmark(x, P, z, R)` (the
+inverse observation, with the new landmark's covariance and cross-covariances) and
+`update(x, P, z, j, R)`.
+"""
+        ),
+        code(
+            """
+from nao_teach import geometry, mission
+from nao_teach.estimation import ekf_slam
+
+predict = vwid.attempt(ex.predict, ekf_slam.predict_odometry)
+observe = vwid.attempt(ex.observe, ekf_slam.observe)
+add_landmark = vwid.attempt(ex.add_landmark, ekf_slam.add_landmark)
+update = vwid.attempt(ex.update, lambda x, P, z, j, R: ekf_slam.update(x, P, z, j, R)[:2])
+
+x = np.array([0.5, 0.2, 0.3, 1.5, 0.5, 2.6, -0.5])
+z_hat, H = observe(x, 1)
+E = 1e-6 * np.eye(len(x))
+H_num = np.column_stack(
+    [(observe(x + E[i], 1)[0] - observe(x - E[i], 1)[0]) / 2e-6 for i in range(len(x))]
+)
+print("z_hat =", np.round(z_hat, 4), f"  |H - finite differences| = {np.abs(H - H_num).max():.1e}")
+"""
+        ),
+        md(
+            r"""
+## One landmark, step by step
+
+The robot sees a landmark, adds it, walks, and sees it again. Watch the ellipses: the landmark
+inherits the pose's uncertainty when it is added; afterwards every sighting keeps the pose
+ellipse (blue) smaller than dead reckoning alone (grey, dashed) — the cross-covariance ties
+pose and landmark together.
+"""
+        ),
+        code(
+            """
+R = np.diag([0.02, 0.02]) ** 2
+Q = np.diag([0.02, 0.01, 0.03]) ** 2
+x, P = np.array([0.0, 0.0, 0.0]), np.diag([0.01, 0.01, 0.005]) ** 2
+true_m = np.array([1.5, 0.6])
+snaps, dead = [], []
+rng = np.random.default_rng(0)
+pose_true = np.zeros(3)
+xd, Pd = x.copy(), P.copy()
+for k in range(8):
+    z = ekf_slam.observe_point(pose_true, true_m)[0] + rng.normal(0, 0.02, 2)
+    if len(x) == 3:
+        x, P = add_landmark(x, P, z, R)
+    else:
+        x, P = update(x, P, z, 0, R)
+    snaps.append((x.copy(), P.copy()))
+    dead.append((xd.copy(), Pd.copy()))
+    delta = np.array([0.2, 0.0, 0.05])
+    pose_true = geometry.compose(pose_true, delta)
+    odo = delta + rng.normal(0, [0.02, 0.01, 0.03])
+    x, P = predict(x, P, odo, Q)
+    xd, Pd = predict(xd, Pd, odo, Q)
+fig, ax = plt.subplots(figsize=(7, 3.5))
+for i, (xs, Ps) in enumerate(snaps):
+    vp.covariance_ellipse(ax, xs[:2], Ps[:2, :2], color="tab:blue", alpha=0.3 + 0.08 * i)
+    vp.covariance_ellipse(ax, xs[3:5], Ps[3:5, 3:5], color="tab:green", alpha=0.3 + 0.08 * i)
+    vp.covariance_ellipse(ax, dead[i][0][:2], dead[i][1][:2, :2], color="0.5", linestyle="--")
+ax.plot(*true_m, "g*", ms=12, label="true landmark")
+ax.set_aspect("equal")
+ax.set_title("2σ ellipses: pose (blue) and landmark (green), darker = later")
+ax.legend(fontsize=8)
+plt.show()
+"""
+        ),
+        md(
+            r"""
+## In the room (paper Figs. 8–9)
+
+The mission walks `aisl_lab_no_obstacle` open loop with **your** EKF-SLAM steps plugged in. The
+estimate (blue, 2σ ellipses) follows the truth (black) while the odometry (orange) drifts; the
+landmark estimates (+) sit on the true landmarks (green) inside their ellipses.
+"""
+        ),
+        code(
+            """
+steps = mission.MissionSteps(predict=predict, update=update, add_landmark=add_landmark)
+session = nao_teach.connect("sim://aisl_lab_no_obstacle", seed=2)
+run = mission.run_mission(session, config=mission.MissionConfig(controller="open_loop"),
+                          steps=steps, seed=2)
+ax = vw.world_axes("aisl_lab_no_obstacle", figsize=(8, 4.5))
+vw.draw_world(ax, "aisl_lab_no_obstacle")
+vp.plot_trajectories(ax, {"truth": run.true_path, "odometry": run.odo_path})
+vp.plot_trajectory(ax, run.est_path, covs=run.est_cov, every=25, label="EKF-SLAM")
+ids = sorted(run.landmarks)
+vp.plot_landmark_estimates(ax, [run.landmarks[i] for i in ids],
+                           [run.landmark_covs[i] for i in ids], ids=ids)
+ax.legend(fontsize=7, loc="lower left")
+m = mission.mission_metrics(run)
+ax.set_title(f"estimation RMSE {m['estimation_rmse_m']:.3f} m; "
+             f"odometry ends {np.hypot(*(run.odo_path[-1, :2] - run.true_path[-1, :2])):.2f} m off")
+plt.show()
+"""
+        ),
+        md(
+            r"""
+## Is the filter honest? NEES and NIS
+
+If the filter's covariance is right, the normalised estimation error squared
+$\epsilon = e^\top P^{-1} e$ of the pose follows a $\chi^2$ with 3 degrees of freedom, and the
+innovation's $\nu^\top Z^{-1} \nu$ (NIS) a $\chi^2$ with 2: about 95 % of the samples must fall in
+the 95 % band. Too many above it: the filter is over-confident (Q or R too small).
+"""
+        ),
+        code(
+            """
+fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 3.2))
+vp.plot_consistency(a1, run.times, run.nees, dof=3, kind="pose NEES")
+vp.plot_consistency(a2, np.arange(len(run.nis)), np.asarray(run.nis), dof=2, kind="NIS")
+a2.set_xlabel("update #")
+plt.show()
+"""
+        ),
+        md(
+            r"""
+### Try it: tune Q
+
+Scale the filter's odometry noise model $Q$ (the truth does not change). Too small and the NEES
+shoots above the band; too large and it sinks below — the filter then trusts its landmarks too
+little.
+"""
+        ),
+        code(
+            """
+base = mission.MissionConfig(controller="open_loop")
+q_fields = ("odo_frac_xy", "odo_frac_theta", "odo_theta_per_m", "odo_xy_per_step",
+            "odo_theta_per_step")
+vwid.interactive_plot(
+    lambda ax, q_scale: (
+        r := mission.run_mission(
+            nao_teach.connect("sim://aisl_lab_no_obstacle", seed=2),
+            config=mission.MissionConfig(controller="open_loop",
+                                         **{f: q_scale * getattr(base, f) for f in q_fields}),
+            steps=steps, seed=2),
+        vp.plot_consistency(ax, r.times, r.nees, dof=3, kind=f"pose NEES, Q × {q_scale:g}"),
+    ),
+    figsize=(7, 3.2),
+    q_scale=vwid.float_slider(1.0, 0.1, 4.0, 0.1, "Q scale"),
+)
+"""
+        ),
+        code(
+            """
+va.show(va.animate_run("aisl_lab_no_obstacle", run.true_path, est_poses=run.est_path,
+                       covs=run.est_cov, odom_poses=run.odo_path, times=run.times,
+                       max_frames=12 if FAST else 40, title="EKF-SLAM"))
+"""
+        ),
+        md(
+            r"""
+## Real data: UTIAS MRCLAM
+
+Five robots drove among 15 landmarks with a camera measuring range and bearing; Vicon gives the
+ground truth. The package's EKF-SLAM (`nao_teach.datasets.mrclam`, also `nao-teach mrclam`)
+runs on robot 1 of Dataset 7 (in the fast setting, its first 5 minutes).
+"""
+        ),
+        code(
+            """
+from nao_teach.datasets import data_dir, mrclam
+
+folder = data_dir() / "MRCLAM_Dataset7"
+if folder.exists():
+    log = mrclam.load(folder, 1)
+    if FAST:
+        log = log.slice(log.odometry[0, 0], log.odometry[0, 0] + 300.0)
+    res = mrclam.run(log, "slam")
+    gt = mrclam.gt_interp(log.groundtruth, res["times"])
+    fig, ax = plt.subplots(figsize=(6, 5))
+    vp.plot_trajectories(ax, {"truth": gt, "EKF-SLAM": res["poses"]})
+    truth_m = np.array([v[:2] for v in log.landmarks.values()])
+    ax.plot(truth_m[:, 0], truth_m[:, 1], "g*", ms=10, label="true landmarks")
+    est_m = np.array(list(res["landmarks"].values()))
+    ax.plot(est_m[:, 0], est_m[:, 1], "b+", ms=10, mew=2, label="estimated")
+    ax.set_aspect("equal")
+    ax.legend(fontsize=8)
+    ax.set_title(f"MRCLAM 7, robot 1: ATE {res['ate_rmse_m']:.2f} m, "
+                 f"landmarks {res['landmark_rmse_m']:.2f} m")
+    plt.show()
+else:
+    print(f"MRCLAM Dataset 7 is not here ({folder}); skipping the real data.")
+"""
+        ),
+        *grade("ex05"),
+    ]
+
+
+# =============================================================================== 06 PI
+def nb_06() -> list:
+    return [
+        md(
+            r"""
+# 06 · The PI controller: closing the loop
+
+**Objectives**
+
+* write the paper's PI law (§2.3) — **exercise 06**;
+* see what $k_p$, $T_i$ and the threshold $\varepsilon$ do to a walk's response (paper Fig. 4);
+* understand integral windup and how conditional integration prevents it;
+* compare open loop and closed loop in the simulated room (paper Fig. 10).
+"""
+        ),
+        setup("ex06_pi"),
+        md(
+            r"""
+## The law
+
+The robot should be at $x_R$ (the reference path); the EKF says it is at $x_{es}$. With
+$e = x_R - x_{es}$, the control period $T$ and the running sum $\sum e$ (this step's included):
+
+$$
+U = \begin{cases} k_p \left( e + \dfrac{T}{T_i} \sum e \right) & |e| > \varepsilon \\[4pt]
+U_0 & |e| \le \varepsilon \end{cases}
+$$
+
+Paper Table 3: $k_p = 0.8$, $T_i = 5.5$ s, $U_0 = 0.1$.
+
+### Your turn — exercise 06: `pi_step(e, integral, kp, Ti, T, eps, u0) -> (u, integral)`
+"""
+        ),
+        code(
+            """
+from nao_teach.control import pi
+
+law = vwid.attempt(
+    ex.pi_step,
+    lambda e, s, kp=0.8, Ti=5.5, T=0.1, eps=0.05, u0=0.1: pi.pi_step(
+        e, s, kp=kp, Ti=Ti, T=T, eps=eps, u0=u0
+    ),
+)
+print("pi_step(0.5, 0.0) =", law(0.5, 0.0), " (expected (0.407273, 0.5))")
+"""
+        ),
+        md(
+            r"""
+## A walk to a goal 2 m away (paper Fig. 4)
+
+The error is the distance still to go, $U$ the forward speed — clipped to NAO's walk
+(−0.06…0.1 m/s). Far from the goal the output saturates, yet $\sum e$ keeps growing: **windup**.
+At the goal the integral is so large that the robot walks on, far past it. *Conditional
+integration* (do not add $e$ while the output is saturated in its direction) prevents it.
+Note also the dead band: the printed law commands $U_0 = 0.1$ there, so the robot never
+quite stops — the mission stops instead when it arrives.
+"""
+        ),
+        code(
+            """
+runs = {aw: vwid.pi_response(law, anti_windup=aw, eps=0.02) for aw in (False, True)}
+fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 3.5))
+for aw, r in runs.items():
+    name = "with anti-windup" if aw else "paper's law (windup)"
+    vp.plot_response(a1, r["t"], r["x"], reference=2.0, threshold=0.02, label=name,
+                     ylabel="position x [m]")
+    vp.plot_response(a2, r["t"], r["u"], label=name, ylabel="command U [m/s]")
+a1.legend(fontsize=8)
+plt.show()
+"""
+        ),
+        md(
+            r"""
+### Try it: $k_p$, $T_i$, $\varepsilon$ and a stride error
+
+A NAO whose strides are 10 % short needs the integral term to get there at all.
+"""
+        ),
+        code(
+            """
+vwid.interactive_plot(
+    lambda ax, kp, Ti, eps, stride: (
+        r := vwid.pi_response(law, kp=kp, Ti=Ti, eps=eps, speed_scale=1 + stride,
+                              anti_windup=True, duration=40.0),
+        vp.plot_response(ax, r["t"], r["x"], reference=2.0, threshold=eps, label="x",
+                         ylabel="position x [m]"),
+        ax.set_title(f"final error {2.0 - r['x'][-1]:+.3f} m, "
+                     f"overshoot {max(r['x'].max() - 2, 0):.3f} m"),
+    ),
+    figsize=(7, 3.5),
+    kp=vwid.float_slider(0.8, 0.1, 3.0, 0.1, "kp"),
+    Ti=vwid.float_slider(5.5, 0.5, 20.0, 0.5, "Ti [s]"),
+    eps=vwid.float_slider(0.02, 0.0, 0.2, 0.01, "ε [m]"),
+    stride=vwid.float_slider(-0.1, -0.3, 0.3, 0.05, "stride error"),
+)
+"""
+        ),
+        md(
+            r"""
+## In the room: open loop against closed loop (paper Fig. 10)
+
+The mission (notebook 08) walks the reference path of `aisl_lab_no_obstacle` with EKF-SLAM.
+Open loop it walks at $U_0$ for the planned time; closed loop three PI axes (along-track,
+cross-track, heading) — with **your** `pi_step` — steer on the estimate.
+"""
+        ),
+        code(
+            """
+from nao_teach import mission
+
+results = {}
+for ctrl in ("open_loop", "pi"):
+    s = nao_teach.connect("sim://aisl_lab_no_obstacle", seed=2)
+    results[ctrl] = mission.run_mission(
+        s, config=mission.MissionConfig(controller=ctrl),
+        steps=mission.MissionSteps(pi_step=law), seed=2,
+    )
+fig, axes = plt.subplots(1, 2, figsize=(12, 3.8))
+for ax, (ctrl, r) in zip(axes, results.items()):
+    m = mission.mission_metrics(r)
+    vw.world_axes("aisl_lab_no_obstacle", ax=ax)
+    vw.draw_world(ax, "aisl_lab_no_obstacle")
+    vp.plot_trajectories(ax, {"reference": r.reference, "truth": r.true_path,
+                              "estimate": r.est_path})
+    ax.set_title(f"{ctrl}: goal error {m['goal_error_m']:.2f} m, "
+                 f"tracking RMSE {m['tracking_rmse_m']:.2f} m")
+plt.show()
+"""
+        ),
+        code(
+            """
+r = results["pi"]
+va.show(va.animate_run("aisl_lab_no_obstacle", r.true_path, est_poses=r.est_path,
+                       covs=r.est_cov, times=r.times, max_frames=12 if FAST else 40,
+                       title="closed loop"))
+"""
+        ),
+        *grade("ex06"),
+    ]
+
+
+# =============================================================================== 07 avoidance
+def nb_07() -> list:
+    return [
+        md(
+            r"""
+# 07 · Obstacle avoidance: stop and turn, or choose a path
+
+**Objectives**
+
+* read NAO's two sonars and write the paper's avoidance reflex (§3.3) — **exercise 07**;
+* see what the security distance does (paper Figs. 11–12);
+* compare stop-and-turn with a planner that chooses a free direction from the laser (VFH+).
+"""
+        ),
+        setup("ex07_avoidance"),
+        md(
+            r"""
+## The sonars and the rule
+
+Two cones of 60°, aimed about 20–25° left and right, 0.25–2.55 m
+(`Device/SubDeviceList/US/Left|Right/Sensor/Value`). The paper's rule: walk forward; when an
+obstacle is closer than the security distance $d_s = 0.3$ m, stop and turn away from the nearer
+side, then walk on:
+
+$$
+(v_x, \omega) = \begin{cases}
+(0, +\omega_0) & \min(l, r) < d_s,\ r \le l \quad \text{(turn left)} \\
+(0, -\omega_0) & \min(l, r) < d_s,\ l < r \quad \text{(turn right)} \\
+(v_0, 0) & \text{otherwise} \end{cases}
+$$
+
+### Your turn — exercise 07: `avoid(sonar_left, sonar_right, security) -> (vx, vtheta)`
+"""
+        ),
+        code(
+            """
+from nao_teach import mission
+from nao_teach.control import avoidance
+
+avoid = vwid.attempt(ex.avoid, avoidance.avoid)
+for left, right in [(1.0, 1.0), (0.2, 1.0), (1.0, 0.25)]:
+    print(f"left {left:.2f} m, right {right:.2f} m ->", avoid(left, right, 0.3))
+"""
+        ),
+        md(
+            r"""
+## The reflex walking into the obstacle of `aisl_lab` (paper Fig. 11)
+
+The obstacle stands on the straight path to the goal. With your `avoid` plugged into the
+mission, the NAO walks, stops at the security distance, turns, walks around and comes back to
+the path.
+"""
+        ),
+        code(
+            """
+runs = {}
+for mode in ("reflex", "vfh"):
+    s = nao_teach.connect("sim://aisl_lab", seed=1)
+    runs[mode] = mission.run_mission(
+        s, config=mission.MissionConfig(avoidance=mode),
+        steps=mission.MissionSteps(avoid=avoid), seed=1,
+    )
+fig, axes = plt.subplots(1, 2, figsize=(12, 3.8))
+for ax, (mode, r) in zip(axes, runs.items()):
+    m = mission.mission_metrics(r)
+    vw.world_axes("aisl_lab", ax=ax)
+    vw.draw_world(ax, "aisl_lab")
+    vp.plot_trajectories(ax, {"reference": r.reference, "truth": r.true_path})
+    ax.set_title(f"{mode}: {r.status}, collisions {m['collisions']}, "
+                 f"moved {m['objects_moved']}, {m['duration_s']:.0f} s")
+plt.show()
+"""
+        ),
+        md(
+            r"""
+### Try it: the security distance
+
+Too small and the NAO bumps into the obstacle (it stops only after the sonar sees it inside the
+distance, and a walking NAO needs a few centimetres to stop); too large and it turns away from
+everything.
+"""
+        ),
+        code(
+            """
+vwid.interactive_plot(
+    lambda ax, security: (
+        r := mission.run_mission(
+            nao_teach.connect("sim://aisl_lab", seed=1),
+            config=mission.MissionConfig(reflex=avoidance.AvoidanceConfig(security=security)),
+            steps=mission.MissionSteps(avoid=avoid), seed=1,
+        ),
+        vw.world_axes("aisl_lab", ax=ax),
+        vw.draw_world(ax, "aisl_lab"),
+        vp.plot_trajectories(ax, {"reference": r.reference, "truth": r.true_path}),
+        ax.set_title(f"security {security:.2f} m: {r.status}, "
+                     f"collisions {mission.mission_metrics(r)['collisions']}"),
+    ),
+    figsize=(6.5, 3.8),
+    security=vwid.float_slider(0.3, 0.1, 0.8, 0.05, "security distance [m]"),
+)
+"""
+        ),
+        md(
+            r"""
+## Stop-and-turn against a planner (paper Fig. 12)
+
+The reflex only knows "something is near on the left/right". VFH+ builds a polar histogram of
+the laser points around the robot, marks the blocked sectors (enlarged by the robot's radius)
+and steers to the free direction nearest the goal — the robot never has to stop.
+"""
+        ),
+        code(
+            """
+r = runs["vfh"]
+va.show(va.animate_run("aisl_lab", r.true_path, est_poses=r.est_path, times=r.times,
+                       max_frames=12 if FAST else 40, title="VFH+"))
+"""
+        ),
+        *grade("ex07"),
+    ]
+
+
 NOTEBOOKS = {
     "00_welcome": nb_00,
     "01_motion_and_odometry": nb_01,
     "02_laser_and_kmeans": nb_02,
     "03_camera_and_landmarks": nb_03,
     "04_kalman_basics": nb_04,
+    "05_ekf_slam": nb_05,
+    "06_pi_controller": nb_06,
+    "07_obstacle_avoidance": nb_07,
 }
 
 
