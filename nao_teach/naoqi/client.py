@@ -210,10 +210,20 @@ class TcpService:
                 fut = remote(*args, _async=True)
             except RuntimeError as exc:
                 raise sess._error(call, exc) from None
-            state = fut.wait(int(limit * 1000))
+            moving = blocking and self._name in ("ALMotion", "ALNavigation", "ALRobotPosture")
+            deadline = time.monotonic() + limit
+            try:
+                # wait in short slices: Python only sees Ctrl-C between them
+                while not fut.isFinished() and time.monotonic() < deadline:
+                    fut.wait(100)
+            except KeyboardInterrupt:
+                fut.cancel()
+                if moving:
+                    sess._best_effort_stop()  # Ctrl-C during a walk stops the robot now
+                raise
             if not fut.isFinished():
                 fut.cancel()
-                if blocking and self._name in ("ALMotion", "ALNavigation"):
+                if moving:
                     sess._best_effort_stop()
                 raise NAOqiTimeout(
                     f"{call}: no answer within {limit:.1f} s ({sess.url}); the robot or the "
@@ -221,7 +231,6 @@ class TcpService:
                 )
             if fut.hasError():
                 raise sess._error(call, fut.error())
-            del state
             return fut.value()
 
         invoke.__name__ = method

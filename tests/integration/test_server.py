@@ -328,6 +328,28 @@ def test_server_killed_mid_run_gives_a_clear_error(serve) -> None:
     session.close()
 
 
+def test_ctrl_c_during_a_blocking_walk_stops_the_robot(serve) -> None:
+    import _thread
+
+    srv = serve("--speed", "2", "--scenario", "aisl_lab_no_obstacle")
+    session = nao_teach.connect(srv.url)
+    try:
+        robot = Robot(session, speed_cap=1.0)
+        x0 = robot.odometry()[0]
+        timer = threading.Timer(0.5, _thread.interrupt_main)
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            with robot.session():
+                robot.move_to(2.5, 0.0, 0.0)  # 25 s of robot time if not interrupted
+        timer.cancel()
+        motion = session.service("ALMotion")
+        assert not motion.moveIsActive()
+        assert session.service("ALRobotPosture").getPosture() == "Crouch"
+        assert motion.getRobotPosition(True)[0] - x0 < 1.0  # stopped long before 2.5 m
+    finally:
+        session.close()
+
+
 def test_sigterm_and_sigint_stop_within_2s(serve) -> None:
     for sig in (signal.SIGTERM, signal.SIGINT):
         srv = serve("--speed", "10")
