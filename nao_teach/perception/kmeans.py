@@ -186,11 +186,15 @@ def update_means(
     return means, counts.astype(np.int64)
 
 
-def kmeans_plus_plus(X: Array, n_clusters: int, n_init: int, rng: np.random.Generator) -> Array:
-    """k-means++ seeding (Arthur & Vassilvitskii 2007) for ``n_init`` restarts at once.
+def kmeans_plus_plus(
+    X: Array, n_clusters: int, n_init: int, rng: np.random.Generator, n_trials: int | None = None
+) -> Array:
+    """Greedy k-means++ seeding (Arthur & Vassilvitskii 2007) for ``n_init`` restarts at once.
 
-    The first mean is a uniformly drawn point; each next one a point drawn with probability
-    proportional to its squared distance to the nearest mean chosen so far.
+    The first mean is a uniformly drawn point; for each next one, ``n_trials`` candidates are
+    drawn with probability proportional to their squared distance to the nearest mean chosen so
+    far, and the candidate that lowers the total squared distance most is kept (the "greedy"
+    variant scikit-learn uses, with its ``2 + ln k`` trials): better seeds, fewer Lloyd rounds.
 
     Returns
     -------
@@ -204,32 +208,42 @@ def kmeans_plus_plus(X: Array, n_clusters: int, n_init: int, rng: np.random.Gene
     """
     n, d = X.shape
     B = int(n_init)
+    L = int(n_trials) if n_trials is not None else 2 + int(np.log(n_clusters))
     XaT = np.ascontiguousarray(_augment(X).T)  # (d+1, n)
     x2 = (X * X).sum(axis=1)
     centers = np.empty((B, n_clusters, d))
-    pick = rng.integers(0, n, size=B)
     offsets = np.arange(B) * n
-    D2 = None  # (B, n) squared distance of each point to its nearest chosen mean
-    for c in range(n_clusters):
-        if c > 0:
-            # One cumulative sum over all restarts' rows; restart b draws in its own stretch.
-            cum = np.cumsum(D2.ravel())
-            ends = cum[offsets + n - 1]
-            starts = ends - D2.sum(axis=1)
-            if np.any(ends - starts <= 0.0):
-                raise ValueError(
-                    f"KMeans: n_clusters={n_clusters} is more than the {c} distinct points in X"
-                )
-            u = starts + rng.random(B) * (ends - starts)
-            pick = np.minimum(np.searchsorted(cum, u, side="right") - offsets, n - 1)
-        centers[:, c] = X[pick]
-        Ca = np.empty((B, d + 1))
+
+    def dist2(pick: NDArray[np.int64]) -> Array:
+        """Squared distances (len(pick), n) of all points to the points ``pick``."""
+        Ca = np.empty((pick.size, d + 1))
         Ca[:, :d] = -2.0 * X[pick]
         Ca[:, d] = x2[pick]
-        dc = Ca @ XaT  # (B, n): ‖x − c‖² − ‖x‖²
+        dc = Ca @ XaT  # ‖x − c‖² − ‖x‖²
         dc += x2
-        np.maximum(dc, 0.0, out=dc)  # rounding can make a coincident point slightly negative
-        D2 = dc if D2 is None else np.minimum(D2, dc, out=D2)
+        return np.maximum(dc, 0.0, out=dc)  # rounding can make a coincident point negative
+
+    pick = rng.integers(0, n, size=B)
+    centers[:, 0] = X[pick]
+    D2 = dist2(pick)  # (B, n) squared distance of each point to its nearest chosen mean
+    for c in range(1, n_clusters):
+        # One cumulative sum over all restarts' rows; restart b draws in its own stretch.
+        cum = np.cumsum(D2.ravel())
+        ends = cum[offsets + n - 1]
+        starts = ends - D2.sum(axis=1)
+        if np.any(ends - starts <= 0.0):
+            raise ValueError(
+                f"KMeans: n_clusters={n_clusters} is more than the {c} distinct points in X"
+            )
+        u = starts[:, None] + rng.random((B, L)) * (ends - starts)[:, None]  # (B, L)
+        cand = np.searchsorted(cum, u.ravel(), side="right") - np.repeat(offsets, L)
+        cand = np.clip(cand, 0, n - 1)
+        dc = dist2(cand).reshape(B, L, n)
+        pot = np.minimum(dc, D2[:, None, :]).sum(axis=2)  # (B, L) potential after each candidate
+        best = np.argmin(pot, axis=1)
+        pick = cand.reshape(B, L)[np.arange(B), best]
+        centers[:, c] = X[pick]
+        np.minimum(D2, dc[np.arange(B), best], out=D2)
     return centers
 
 

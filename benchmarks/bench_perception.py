@@ -1,0 +1,236 @@
+"""Perception benchmarks: k-means vs scikit-learn, the perception step, vision, Intel stability.
+
+* k-means on one 682-beam scan of the simulated room (k = 2…6, n_init = 10 each), beside
+  scikit-learn's ``KMeans`` on the same points with the same settings (goal: ≥ 10× faster).
+* The whole perception step ``perceive(rows, detections)`` (laser rows with the paper's filters
+  + NAOmark detections → landmark measurements) on seeded poses along the paper's path, median
+  over poses (goal: ≤ 1 ms), beside the URG-04LX's 100 ms scan period.
+* Camera recognition ``recognise`` on 160×120 and 320×240 rendered images.
+* Intel lab: segmentation + k-means over all 910 real scans; the median displacement of matched
+  object centres between consecutive scans after compensating the pose change (corrected poses;
+  the raw-odometry figure is the peer).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import statistics
+import time
+import warnings
+
+import numpy as np
+
+from nao_teach.bench import Result, median_time
+from nao_teach.perception import (
+    FusionConfig,
+    KMeans,
+    PerceptionConfig,
+    RecognitionDB,
+    detections_from_landmark_detected,
+    learn,
+    learn_background,
+    perceive,
+    recognise,
+    rows_to_scan,
+)
+
+
+def _sim():
+    from nao_teach.sim import sensors, world
+
+    return sensors, world
+
+
+def _scan_points() -> np.ndarray:
+    sensors, world = _sim()
+    w = world.World(world.load_scenario("aisl_lab"), seed=0)
+    w.set_true_pose([0.8, 0.1, 0.2])
+    rows = sensors.laser_rows(w, sensors.LaserConfig(), np.random.default_rng(0))
+    return rows_to_scan(rows).points
+
+
+def bench_kmeans(quick: bool) -> list[Result]:
+    X = _scan_points()
+    ks = range(2, 7)
+
+    def ours():
+        return [KMeans(k, n_init=10, random_state=0).fit(X) for k in ks]
+
+    out = [
+        Result(
+            name=f"k-means {X.shape[0]}-pt scan k=2..6 n_init=10",
+            value=float("nan"),
+            note="scikit-learn not installed",
+        )
+    ]
+    try:
+        from sklearn.cluster import KMeans as SKKMeans
+    except ImportError:
+        out[0].value = median_time(ours, repeat=5 if quick else 21)
+        return out
+
+    def peer():
+        return [SKKMeans(k, n_init=10, random_state=0).fit(X) for k in ks]
+
+    rep = 5 if quick else 21
+    # Blocks alternate (peer, ours, peer, ours): neither side always runs right after the other's
+    # thread pools were busy; each side's figure is the median of its blocks.
+    t_ours, t_peer = [], []
+    for _ in range(2 if quick else 3):
+        t_peer.append(median_time(peer, repeat=rep))
+        t_ours.append(median_time(ours, repeat=rep))
+    a, b = statistics.median(t_ours), statistics.median(t_peer)
+    ia = np.array([m.inertia_ for m in ours()])
+    ib = np.array([m.inertia_ for m in peer()])
+    rel = float(np.max(np.abs(ia - ib) / ib))
+    ratio = b / a
+    res = [
+        Result(
+            name=f"k-means {X.shape[0]}-pt scan k=2..6 n_init=10",
+            value=a,
+            peer="sklearn.cluster.KMeans",
+            peer_value=b,
+            ratio=ratio,
+            goal=">= 10x faster",
+            met=ratio >= 10,
+            note=f"max inertia diff vs sklearn {100 * rel:.2f} %",
+        )
+    ]
+    try:  # scikit-learn's best case on small data: one thread (no thread-pool start-up/spin)
+        from threadpoolctl import threadpool_limits
+    except ImportError:
+        return res
+    with threadpool_limits(1):
+        b1 = median_time(peer, repeat=rep)
+    a1 = median_time(ours, repeat=rep)
+    res.append(
+        Result(
+            name=f"k-means {X.shape[0]}-pt scan k=2..6 n_init=10",
+            value=a1,
+            peer="sklearn KMeans, 1 thread",
+            peer_value=b1,
+            ratio=b1 / a1,
+            goal=">= 10x faster",
+            met=b1 / a1 >= 10,
+            note="peer under threadpool_limits(1)",
+        )
+    )
+    return res
+
+
+def _poses_and_inputs(n: int):
+    sensors, world = _sim()
+    sc = world.load_scenario("aisl_lab")
+    w = world.World(sc, seed=0)
+    rng = np.random.default_rng(1)
+    cam = sensors.CameraModel()
+    items = []
+    objs = [np.array(o.shape.center) for o in (*sc.landmarks, *sc.obstacles)]
+    while len(items) < n:
+        x, y = rng.uniform([0.3, -0.5], [3.0, 0.5])
+        if any(np.hypot(x - c[0], y - c[1]) < 0.35 for c in objs):
+            continue
+        w.set_true_pose([x, y, rng.uniform(-0.6, 0.6)])
+        rows = sensors.laser_rows(w, sensors.LaserConfig.paper(), rng)
+        dets = detections_from_landmark_detected(
+            sensors.landmark_detected_value(w, cam, 0.0, rng), mark_size=0.12
+        )
+        items.append((rows, dets))
+    return items
+
+
+def bench_perceive(quick: bool) -> list[Result]:
+    items = _poses_and_inputs(10 if quick else 40)
+    cfg = PerceptionConfig(fusion=FusionConfig(landmark_radius=0.06))
+    per_pose = [
+        median_time(lambda r=r, d=d: perceive(r, d, cfg), repeat=7 if quick else 21)
+        for r, d in items
+    ]
+    med = statistics.median(per_pose)
+    n_meas = sum(len(perceive(r, d, cfg)[0]) for r, d in items)
+    return [
+        Result(
+            name="perceive(rows, NAOmarks) paper filters",
+            value=med,
+            peer="URG-04LX scan period",
+            peer_value=0.1,
+            ratio=0.1 / med,
+            goal="<= 1 ms median",
+            met=med <= 1e-3,
+            note=f"median over {len(items)} poses (max {1e3 * max(per_pose):.2f} ms); "
+            f"{n_meas} landmark measurements",
+        )
+    ]
+
+
+def bench_vision(quick: bool) -> list[Result]:
+    sensors, world = _sim()
+    sc = world.load_scenario("aisl_lab")
+    w = world.World(sc, seed=0)
+    cam = sensors.CameraModel()
+    db = RecognitionDB()
+    for lm in sc.landmarks:
+        c = np.array(lm.shape.center)
+        w.set_true_pose([c[0] - 1.0, c[1], 0.0])
+        db = db.add(learn(sensors.render_image(w, cam, 160, 120), lm.id, width_m=0.12))
+    empty = world.World(sc.without_obstacles())
+    db = dataclasses.replace(db, background=learn_background(sensors.render_image(empty, cam)))
+    w.set_true_pose([0.8, 0.0, 0.0])
+    out = []
+    for W, H in ((160, 120), (320, 240)):
+        img = sensors.render_image(w, cam, W, H)
+        t = median_time(lambda img=img: recognise(img, db), repeat=5 if quick else 21)
+        out.append(
+            Result(
+                name=f"recognise {W}x{H}",
+                value=t,
+                peer="camera frame period 15 fps",
+                peer_value=1 / 15,
+                ratio=(1 / 15) / t,
+                note=f"{sum(d.is_landmark for d in recognise(img, db))} landmarks found",
+            )
+        )
+    return out
+
+
+def bench_intel(quick: bool) -> list[Result]:
+    from nao_teach.datasets import intel
+
+    if not intel.intel_path().is_file():
+        return [Result(name="Intel stability", value=float("nan"), note="data not found")]
+    log = intel.load()
+    limit = 200 if quick else None
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        t0 = time.perf_counter()
+        res = intel.stability(log, limit=limit)
+        raw = intel.stability(log, limit=limit, use_odometry=True)
+        wall = time.perf_counter() - t0
+    return [
+        Result(
+            name=f"Intel {res.n_scans} scans: median centre displacement",
+            value=res.median_displacement,
+            unit="m",
+            peer="same with raw ODOM poses",
+            peer_value=raw.median_displacement,
+            note=f"p90 {res.p90_displacement:.3f} m; matched {100 * res.matched_fraction:.0f} % "
+            f"of {res.n_objects} objects; {res.ms_per_scan:.1f} ms/scan; both runs {wall:.1f} s",
+        ),
+        Result(
+            name=f"Intel {res.n_scans} scans: segmentation + k-means time",
+            value=res.ms_per_scan / 1e3,
+            peer="scan spacing (median 3.35 s)",
+            peer_value=3.35,
+            ratio=3.35 / (res.ms_per_scan / 1e3),
+            note="per scan, k by silhouette (no camera)",
+        ),
+    ]
+
+
+def run(quick: bool = False) -> list[Result]:
+    return [*bench_kmeans(quick), *bench_perceive(quick), *bench_vision(quick), *bench_intel(quick)]
+
+
+if __name__ == "__main__":
+    for r in run():
+        print(r)
