@@ -8,7 +8,7 @@ from gradelib import as_array, check_close, fmt, num_jacobian, wrap
 
 from nao_teach import geometry
 
-pytestmark = pytest.mark.timeout(10)
+pytestmark = pytest.mark.timeout(5)
 
 POSES = [
     np.array([0.0, 0.0, 0.0]),

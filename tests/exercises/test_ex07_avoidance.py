@@ -7,7 +7,7 @@ import pytest
 
 from nao_teach import geometry
 
-pytestmark = pytest.mark.timeout(20)
+pytestmark = pytest.mark.timeout(5)
 
 
 def _cmd(ex, *args, **kw):

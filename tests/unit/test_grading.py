@@ -30,7 +30,8 @@ MODULES = sorted(p.stem for p in SOLUTIONS.glob("ex*.py"))
 GROUPS = {
     "wrong_a": ["ex01_no_wrap", "ex02_nan_empty", "ex03_no_wrap", "ex04_no_inverse",
                 "ex05_no_cross_cov", "ex06_ignores_eps", "ex07_ignores_security"],
-    "wrong_b": ["ex01_jacobian_sign", "ex05_no_inverse", "ex06_no_integral", "ex07_turns_towards"],
+    "wrong_b": ["ex01_jacobian_sign", "ex05_no_inverse", "ex06_no_integral", "ex07_turns_towards",
+                "ex08_no_avoid"],
     "loop": ["ex05_observe_sign"],
     "sleeper": ["ex05_no_bearing_wrap"],
 }  # fmt: skip
@@ -98,7 +99,7 @@ HOSTILE = {
 INTACT = {"loop": "ex06_pi", "sleeper": "ex07_avoidance", "crashy": "ex06_pi",
           "noisy": "ex03_landmarks"}  # fmt: skip
 
-LIMITS = grading.Limits(cpu_s=60, wall_s=60, total_s=120, output_mb=4, test_timeout_s=3)
+LIMITS = grading.Limits(cpu_s=60, wall_s=90, total_s=180, output_mb=4)
 
 
 def _case_module(case: str) -> str:

@@ -1,0 +1,186 @@
+"""Graded: exercise 08, the loop of paper Fig. 7 — its decisions with spy pieces, then whole runs
+in the simulator (your loop with the package's pieces; your pieces in the package's mission)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from gradelib import as_array, check_close, fmt
+
+pytestmark = pytest.mark.timeout(30)
+
+
+def _mission():
+    try:
+        from nao_teach import mission
+
+        return mission
+    except ImportError as exc:  # pragma: no cover - the package always has it
+        pytest.skip(f"nao_teach.mission not available: {exc}")
+
+
+class Spy:
+    """Pieces that record their calls and return recognisable results."""
+
+    def __init__(self):
+        self.calls = []
+
+    def predict(self, x, P, delta_R, Q):
+        self.calls.append(("predict", None))
+        return np.asarray(x, dtype=float) + 1.0, np.asarray(P, dtype=float) * 2.0
+
+    def update(self, x, P, z, j, R):
+        self.calls.append(("update", j))
+        return np.asarray(x, dtype=float) * 0.5, np.asarray(P, dtype=float), 1.23  # + a NIS
+
+    def add_landmark(self, x, P, z, R):
+        self.calls.append(("add_landmark", None))
+        n = len(x)
+        P2 = np.zeros((n + 2, n + 2))
+        P2[:n, :n] = P
+        return np.concatenate([x, z]), P2
+
+    def pi_step(self, e, integral, kp=0.8, Ti=5.5, T=0.1, eps=0.05, u0=0.1):
+        self.calls.append(("pi_step", (e, integral, kp, Ti, T, eps, u0)))
+        return 0.42, integral + e
+
+    def avoid(self, left, right, security=0.3):
+        self.calls.append(("avoid", (left, right, security)))
+        return 0.0, -0.7
+
+    def steps(self):
+        return _mission().MissionSteps(
+            predict=self.predict,
+            update=self.update,
+            add_landmark=self.add_landmark,
+            pi_step=self.pi_step,
+            avoid=self.avoid,
+        )
+
+
+@pytest.mark.points(1)
+def test_mission_steps_plugs_your_functions(ex):
+    spy = Spy()
+    steps = ex.mission_steps(predict=spy.predict, pi_step=spy.pi_step, avoid=spy.avoid)
+    default = _mission().MissionSteps()
+    assert isinstance(steps, _mission().MissionSteps), f"expected a MissionSteps, got {steps!r}"
+    assert steps.predict == spy.predict and steps.pi_step == spy.pi_step, (
+        "mission_steps: the functions given must be in their fields"
+    )
+    assert steps.avoid == spy.avoid, "mission_steps: avoid was given but is not used"
+    assert steps.update == default.update and steps.add_landmark == default.add_landmark, (
+        "mission_steps: the functions not given must keep the package's defaults"
+    )
+
+
+@pytest.mark.points(3)
+def test_slam_step_predicts_then_updates_known_and_adds_new(ex):
+    spy = Spy()
+    x, P = np.zeros(5), np.eye(5)
+    index = {7: 0}
+    R = np.eye(2) * 0.01
+    meas = [
+        (None, np.array([1.0, 0.1]), R),  # an obstacle: not used
+        (7, np.array([2.0, 0.2]), R),  # known: update landmark 0
+        (9, np.array([3.0, -0.3]), R),  # new: add, becomes landmark 1
+    ]
+    x2, P2, idx2 = ex.slam_step(x, P, index, np.zeros(3), np.eye(3), meas, spy.steps())
+    order = [c[0] for c in spy.calls]
+    assert order == ["predict", "update", "add_landmark"], (
+        f"slam_step called {order}; expected predict, update (id 7), add_landmark (id 9); an "
+        "id None measurement is an obstacle"
+    )
+    assert spy.calls[1][1] == 0, (
+        f"the update of id 7 should use j = index[7] = 0, got {spy.calls[1][1]}"
+    )
+    assert idx2 == {7: 0, 9: 1}, f"the index should become {{7: 0, 9: 1}}, got {idx2}"
+    assert index == {7: 0}, "slam_step modified the index it was given: return a new dict"
+    x2 = as_array(x2, (7,), "slam_step x")
+    check_close(x2, [0.5] * 5 + [3.0, -0.3], "slam_step x (predict, then update, then add)")
+    assert np.asarray(P2).shape == (7, 7), f"slam_step P: shape {np.asarray(P2).shape}"
+
+
+@pytest.mark.points(3)
+def test_control_step_decisions(ex):
+    spy = Spy()
+    steps = spy.steps()
+    x = np.array([1.0, 0.0, 0.0])
+    cmd, s, status = ex.control_step(x, np.array([1.02, 0.01]), 0.5, 1.0, 1.0, steps)
+    assert status == "goal" and np.allclose(np.asarray(cmd, dtype=float), 0), (
+        f"2 cm from the goal: stop with status 'goal'; got {status!r}, {fmt(cmd)}"
+    )
+    cmd, s, status = ex.control_step(x, np.array([3.0, 0.0]), 0.5, 0.2, 1.0, steps, security=0.3)
+    assert status == "avoid" and ("avoid", (0.2, 1.0, 0.3)) in spy.calls, (
+        f"sonar 0.2 m < security: call steps.avoid(0.2, 1.0, 0.3), status 'avoid'; got {status!r}"
+    )
+    check_close(cmd, [0.0, 0.0, -0.7], "the avoid command [vx, 0, vtheta]")
+    assert s == pytest.approx(0.5), "the integral must not change while avoiding"
+    spy.calls.clear()
+    x = np.array([0.0, 0.0, 0.3])
+    cmd, s, status = ex.control_step(x, np.array([1.0, 1.0]), 0.5, 2.0, 2.0, steps, T=0.2)
+    e = np.pi / 4 - 0.3
+    assert status == "navigate" and spy.calls and spy.calls[0][0] == "pi_step", (
+        f"the way is clear: the PI law steers (status 'navigate'); got {status!r}, {spy.calls}"
+    )
+    got = spy.calls[0][1]
+    check_close(
+        got[:7], [e, 0.5, 0.8, 5.5, 0.2, 0.02, 0.0], "pi_step(e, integral, kp, Ti, T, eps, u0)"
+    )
+    check_close(cmd, [0.1 * np.cos(e), 0.0, 0.42], "the navigate command [speed cos e, 0, wz]")
+    assert s == pytest.approx(0.5 + e), "control_step must return the PI law's new integral"
+    cmd, _, _ = ex.control_step(
+        np.array([0.0, 0.0, np.pi]), np.array([1.0, 0.0]), 0.0, 2.0, 2.0, steps
+    )
+    assert float(np.asarray(cmd)[0]) == pytest.approx(0.0), "facing away from the goal: vx = 0"
+
+
+def _sim(obstacles: bool, seed: int):
+    try:
+        from nao_teach.naoqi.services import SimSession
+        from nao_teach.sim.world import load_scenario
+
+        sc = load_scenario("aisl_lab")
+        sc = sc if obstacles else sc.without_obstacles()
+        return SimSession(sc, seed=seed), sc
+    except Exception as exc:  # the simulator is optional for this test: no points either way
+        pytest.skip(f"simulator not available: {exc}")
+
+
+@pytest.mark.points(3)
+@pytest.mark.timeout(90)
+def test_your_loop_walks_to_the_goal_in_the_simulator(ex):
+    session, sc = _sim(obstacles=False, seed=2)
+    out = ex.run(session, np.asarray(sc.goal), _mission().MissionSteps(), max_time=90.0)
+    assert out["status"] == "goal", f"run ended with {out['status']!r}: the goal was not reached"
+    true = np.asarray(session.service("NaoTeachSim").getTruePose(), dtype=float)
+    err = float(np.hypot(*(true[:2] - np.asarray(sc.goal)[:2])))
+    assert err <= 0.4, f"the robot stopped {err:.2f} m from the goal (true pose {fmt(true)})"
+    x, index = np.asarray(out["x"], dtype=float), out["index"]
+    for lm in sc.landmarks:
+        assert lm.id in index, f"landmark {lm.id} never entered the map (index {index})"
+        j = index[lm.id]
+        got = x[3 + 2 * j : 5 + 2 * j]
+        d = float(np.hypot(*(got - np.asarray(lm.shape.center))))
+        assert d <= 0.05, f"landmark {lm.id} mapped at {fmt(got)}, {d:.3f} m from the truth"
+
+
+@pytest.mark.points(2)
+@pytest.mark.timeout(120)
+def test_your_pieces_in_the_package_mission(ex, load_exercise):
+    """Your ex05, ex06 and ex07 inside the package's loop, with the obstacle on the path."""
+    ex05 = load_exercise("ex05_ekf_slam")
+    ex06 = load_exercise("ex06_pi")
+    ex07 = load_exercise("ex07_avoidance")
+    steps = ex.mission_steps(
+        predict=ex05.predict,
+        update=ex05.update,
+        add_landmark=ex05.add_landmark,
+        pi_step=ex06.pi_step,
+        avoid=ex07.avoid,
+    )
+    session, sc = _sim(obstacles=True, seed=1)
+    result = _mission().run_mission(session, sc, steps=steps)
+    assert result.status == "goal" and result.reached_goal, (
+        f"the mission with your pieces ended {result.status!r}: {result.message}"
+    )
+    assert result.collisions == 0, f"the robot collided {result.collisions} times"
