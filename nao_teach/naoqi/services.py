@@ -231,7 +231,7 @@ class SimBackend:
     ----------
     scenario : a shipped scenario name, a path to a JSON file, a dict or a ``Scenario``
     seed : int or None; every random draw (walking errors, sensor noise) derives from it
-    dt : physics time step [s]
+    dt : physics time step [s]; None keeps the World's default (0.02 s)
     realtime : bool; False (in process): blocking calls advance simulated time themselves;
         True (server): call :meth:`start` to run a thread that steps the world at
         ``speed`` x real time, and blocking calls wait for it
@@ -246,7 +246,7 @@ class SimBackend:
         scenario: Any = "aisl_lab",
         *,
         seed: int | None = None,
-        dt: float = 0.01,
+        dt: float | None = None,
         realtime: bool = False,
         speed: float = 1.0,
         rates: SensorRates | None = None,
@@ -262,7 +262,10 @@ class SimBackend:
         self.scenario = load_scenario(scenario)
         ss = np.random.SeedSequence(seed)
         s_world, s_nao, s_laser, s_sonar, s_cam = ss.spawn(5)
-        self.world = World(self.scenario, dt=dt, seed=int(s_world.generate_state(1)[0]))
+        # The world's own default step (0.02 s) unless told otherwise: a finer step costs
+        # physics time and changes nothing a walking NAO's sensors can see.
+        world_kw = {} if dt is None else {"dt": dt}
+        self.world = World(self.scenario, seed=int(s_world.generate_state(1)[0]), **world_kw)
         self.nao = SimNao(self.world, rng=np.random.default_rng(s_nao), **(nao_kwargs or {}))
         self.base_limits = self.nao.limits
         self.rng_laser = np.random.default_rng(s_laser)
