@@ -124,13 +124,13 @@ class MissionConfig:
     laser_range_mm: tuple[int, int] = (20, 4000)
     laser_angle: tuple[float, float] = (-2.09, 2.09)
     sigma_range: float = 0.006
-    sigma_bearing: float = 0.006
+    sigma_bearing: float = 0.004
     camera_range_frac: float = 0.05
     odo_frac_xy: float = 0.10
     odo_frac_theta: float = 0.10
-    odo_theta_per_m: float = 0.35
+    odo_theta_per_m: float = 0.15
     odo_xy_per_step: float = 0.003
-    odo_theta_per_step: float = 0.004
+    odo_theta_per_step: float = 0.002
     pose_sigma0: tuple[float, float, float] = (1e-3, 1e-3, 1e-3)
     gate_prob: float = 0.999
     confirm_sightings: int = 2
@@ -355,11 +355,12 @@ def perceive(
     -------
     Perception
         Laser objects are cut at range jumps and grouped by k-means (eqs. 7–8); each object's
-        centre is its nearest point pushed back by its radius along the beam (the centroid of
-        a visible arc lies in front of a round object's centre). A camera mark matched to an
-        object by bearing (one to one, within the mark's half width + 0.05 rad) gives a landmark
-        measurement with laser accuracy; a mark with no laser object gives a camera-only one
-        (range from the mark's size); objects no mark labelled are obstacles (``id=None``
+        centre range comes from its points and its radius by the law of cosines (the centroid
+        of a visible arc lies in front of a round object's centre; :func:`_centre_range`). A
+        camera mark matched to an object by bearing (one to one, within the mark's half
+        width + 0.05 rad) gives a landmark measurement with laser accuracy; a mark with no
+        laser object gives a camera-only one (range from the mark's size) when the robot has
+        no laser; objects no mark labelled are obstacles (``id=None``
         measurements are also returned for them, for nearest-neighbour tracking).
     """
     cfg = config or MissionConfig()
@@ -382,16 +383,13 @@ def perceive(
             pts = P[s]
             ext = _extent(pts)
             rho = max(ext / 2.0, 0.01)
-            r_i = ranges[s]
-            k = np.argsort(r_i)[: min(3, len(r_i))]
-            r_near = float(np.mean(r_i[k]))
             phi = float(np.arctan2(np.mean(np.sin(angles[s])), np.mean(np.cos(angles[s]))))
-            objects.append((r_near, phi, rho, ext))
+            objects.append((ranges[s], angles[s] - phi, phi, rho))
     used = set()
     for m in sorted(marks, key=lambda m: m.range):
         half = 0.5 * float(getattr(m, "size_x", 0.0)) + 0.05
         best, best_d = None, half
-        for i, (_, phi, _, _) in enumerate(objects):
+        for i, (_, _, phi, _) in enumerate(objects):
             if i in used:
                 continue
             d = abs(float(wrap_angle(phi - m.bearing)))
@@ -399,27 +397,42 @@ def perceive(
                 best, best_d = i, d
         if best is not None:
             used.add(best)
-            r_near, phi, _, _ = objects[best]
+            r_i, d_i, phi, _ = objects[best]
             rho = 0.5 * float(mark_size(int(m.id)))
-            out.append(Measurement(int(m.id), np.array([r_near + rho, phi]), R_laser))
+            out.append(
+                Measurement(int(m.id), np.array([_centre_range(r_i, d_i, rho), phi]), R_laser)
+            )
         elif len(P) == 0:
             s_r = cfg.camera_range_frac * float(m.range)
             R_cam = np.diag([s_r**2, cfg.sigma_bearing**2])
             out.append(Measurement(int(m.id), np.array([float(m.range), float(m.bearing)]), R_cam))
     obs, radii = [], []
-    for i, (r_near, phi, rho, _) in enumerate(objects):
+    for i, (r_i, d_i, phi, rho) in enumerate(objects):
         if i in used:
             continue
-        c = (r_near + rho) * np.array([np.cos(phi), np.sin(phi)])
-        obs.append(c)
+        D = _centre_range(r_i, d_i, rho)
+        obs.append(D * np.array([np.cos(phi), np.sin(phi)]))
         radii.append(rho)
-        out.append(Measurement(None, np.array([r_near + rho, phi]), R_laser))
+        out.append(Measurement(None, np.array([D, phi]), R_laser))
     return Perception(
         landmarks=out,
         obstacles=np.array(obs).reshape(-1, 2),
         obstacle_radii=np.array(radii),
         points=P,
     )
+
+
+def _centre_range(r_i: Array, delta_i: Array, rho: float) -> float:
+    """Range of a round object's centre from the points on its visible arc [m].
+
+    A beam at ``δ_i`` from the centre's bearing meets the circle of radius ``ρ`` at ``r_i``;
+    the law of cosines gives the centre's distance ``D_i = r_i cos δ_i + √(ρ² − r_i² sin² δ_i)``
+    for each point; the median of the ``D_i`` is robust to the grazing beams at the edges.
+    (The centroid of the arc lies in front of the centre: that bias is what this removes.)
+    """
+    s2 = rho**2 - (r_i * np.sin(delta_i)) ** 2
+    D = r_i * np.cos(delta_i) + np.sqrt(np.maximum(s2, 0.0))
+    return float(np.median(D))
 
 
 def _extent(pts: Array) -> float:
