@@ -197,3 +197,66 @@ def _run_with_steps(steps, **cfg):
     scen = load_scenario("aisl_lab").without_obstacles()
     session = SimSession(scen, seed=0)
     return run_mission(session, scenario=scen, config=MissionConfig(**cfg), steps=steps)
+
+
+# ------------------------------------------------------------------- perception pieces
+
+
+def test_centre_range_removes_the_arc_bias():
+    from nao_teach.geometry import ray_cast
+    from nao_teach.mission import _centre_range
+
+    angles = (np.arange(44, 726) - 384) * (2 * np.pi / 1024)
+    for D, phi in [(0.8, 0.3), (1.5, -0.5), (2.5, 0.0)]:
+        c = D * np.array([np.cos(phi), np.sin(phi)])
+        r, _ = ray_cast(np.zeros(2), angles, 5.0, None, np.array([[*c, 0.06]]))
+        ok = np.isfinite(r)
+        pts = np.stack([r[ok] * np.cos(angles[ok]), r[ok] * np.sin(angles[ok])], axis=1)
+        centroid_range = float(np.hypot(*pts.mean(axis=0)))
+        est = _centre_range(r[ok], angles[ok] - phi, 0.06)
+        assert D - centroid_range > 0.03  # the centroid of the arc lies well in front
+        assert abs(est - D) < 0.002
+
+
+def test_perceive_labels_landmarks_and_leaves_obstacles():
+    from types import SimpleNamespace
+
+    from nao_teach.geometry import ray_cast
+    from nao_teach.mission import perceive
+
+    angles = (np.arange(44, 726) - 384) * (2 * np.pi / 1024)
+    circles = np.array([[1.0, 0.4, 0.06], [1.2, -0.3, 0.12]])  # a landmark and an obstacle
+    wall = np.array([[[2.0, -2.0], [2.0, 2.0]]])
+    r, _ = ray_cast(np.zeros(2), angles, 4.0, wall, circles)
+    ok = np.isfinite(r)
+    pts = np.stack([r[ok] * np.cos(angles[ok]), r[ok] * np.sin(angles[ok])], axis=1)
+    mark = SimpleNamespace(id=7, bearing=float(np.arctan2(0.4, 1.0)) + 0.01, range=1.1, size_x=0.1)
+    per = perceive(pts, [mark], lambda i: 0.12)
+    labelled = [m for m in per.landmarks if m.id == 7]
+    assert len(labelled) == 1
+    assert labelled[0].z[0] == pytest.approx(np.hypot(1.0, 0.4), abs=0.005)
+    assert labelled[0].z[1] == pytest.approx(np.arctan2(0.4, 1.0), abs=0.005)
+    # The obstacle is an obstacle; the wall (a long segment) is neither.
+    assert len(per.obstacles) == 1
+    assert np.hypot(*(per.obstacles[0] - [1.2, -0.3])) < 0.03
+
+
+def test_odometry_calibration_learns_a_systematic_walk_error():
+    from nao_teach.mission import OdometryCalibration
+
+    cal = OdometryCalibration(prior_m=0.3)
+    true_bias = np.array([-0.05, 0.02, 0.12])  # per metre: short strides, creep left, curve
+    for _ in range(300):  # 3 m in 1 cm steps...
+        raw = np.array([0.01, 0.0, 0.0])
+        cal.learn(raw, raw + true_bias * 0.01)
+    for _ in range(60):  # ...and 3 rad of turning in place, 10 % more than odometry says
+        raw = np.array([0.0, 0.0, 0.05])
+        cal.learn(raw, raw + np.array([0.0, 0.0, 0.1 * 0.05]))
+    b = cal.bias
+    assert b[:3] == pytest.approx(true_bias, rel=0.15)
+    assert b[3] == pytest.approx(0.1, rel=0.3)
+    corrected = cal.correct(np.array([0.01, 0.0, 0.0]))
+    assert corrected[2] == pytest.approx(0.12 * 0.01, rel=0.15)
+    off = OdometryCalibration(prior_m=None)
+    off.learn(np.array([0.01, 0, 0]), np.array([0.02, 0, 0]))
+    assert np.array_equal(off.correct(np.array([0.01, 0.0, 0.0])), [0.01, 0.0, 0.0])
