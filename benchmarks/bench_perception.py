@@ -72,11 +72,11 @@ def bench_kmeans(quick: bool) -> list[Result]:
     def peer():
         return [SKKMeans(k, n_init=10, random_state=0).fit(X) for k in ks]
 
-    rep = 5 if quick else 21
+    rep = 5 if quick else 9
     # Blocks alternate (peer, ours, peer, ours): neither side always runs right after the other's
     # thread pools were busy; each side's figure is the median of its blocks.
     t_ours, t_peer = [], []
-    for _ in range(2 if quick else 3):
+    for _ in range(2):
         t_peer.append(median_time(peer, repeat=rep))
         t_ours.append(median_time(ours, repeat=rep))
     a, b = statistics.median(t_ours), statistics.median(t_peer)

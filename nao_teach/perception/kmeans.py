@@ -247,8 +247,16 @@ def kmeans_plus_plus(
     return centers
 
 
-def _n_distinct(X: Array) -> int:
-    """Number of distinct rows of X (n, d)."""
+def _n_distinct(X: Array, at_least: int | None = None) -> int:
+    """Number of distinct rows of X (n, d), or just ``at_least`` once that many are certain.
+
+    Distinct values in one column already mean distinct rows: a cheap 1-D check first (laser
+    points rarely share an x), the row-wise ``np.unique`` only when it is not enough.
+    """
+    if at_least is not None:
+        n1 = int(np.unique(X[:, 0]).shape[0])
+        if n1 >= at_least:
+            return n1
     return int(np.unique(X, axis=0).shape[0])
 
 
@@ -373,7 +381,7 @@ class KMeans:
             )
         if k > X.shape[0] or (k > 1 and not isinstance(self.init, str)):
             # (k-means++ finds out by itself, at no cost, when points run out: see there.)
-            n_distinct = _n_distinct(X)
+            n_distinct = _n_distinct(X, at_least=k)
             if k > n_distinct:
                 raise ValueError(
                     f"KMeans: n_clusters={k} is more than the {n_distinct} distinct points in X:"

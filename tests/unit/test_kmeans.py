@@ -107,6 +107,11 @@ def test_too_many_clusters():
         KMeans(3, random_state=0).fit(X)
     with pytest.raises(ValueError, match="distinct points"):
         KMeans(4, random_state=0).fit(X)
+    # the same with explicit initial means (same x, different y: the row-wise count is needed)
+    with pytest.raises(ValueError, match="more than the 2 distinct points"):
+        KMeans(3, init=np.eye(3, 2), n_init=1).fit(X)
+    Y = np.array([[0.0, 0.0], [0.0, 1.0], [0.0, 2.0]])
+    assert KMeans(3, init=Y, n_init=1).fit(Y).inertia_ == 0.0
 
 
 @pytest.mark.parametrize(
