@@ -215,6 +215,12 @@ def classify(exc: BaseException, impl_dir: Path | None) -> tuple[str, str]:
         # The tests' assert messages are written for students; drop pytest's rewritten expression.
         msg = text.split("\nassert ")[0] if "\nassert " in text else text
         return "failed", _first_lines(msg or "wrong result", 3) + at
+    obj = getattr(exc, "obj", None) if isinstance(exc, AttributeError) else None
+    if isinstance(obj, ModuleType) and obj.__name__.startswith("_nao_teach_impl_"):
+        fname = Path(getattr(obj, "__file__", "") or "your file").name
+        return "error", f"{fname} has no function {exc.name}(): define it as the exercise says"
+    if isinstance(exc, MemoryError):
+        return "error", f"MemoryError: your code needs far too much memory{at}"
     if isinstance(exc, OSError) and exc.errno == errno.EFBIG:
         return "error", f"printed or wrote far too much (over the grader's file-size limit){at}"
     if isinstance(exc, SystemExit):

@@ -7,7 +7,15 @@ Assert messages are read by students: say what was called, what came back and wh
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import pytest
+
+# The test files import their helpers with `from gradelib import ...`, whatever the import mode.
+_HERE = str(Path(__file__).resolve().parent)
+if _HERE not in sys.path:
+    sys.path.insert(0, _HERE)
 
 
 @pytest.fixture(scope="module")

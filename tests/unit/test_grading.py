@@ -37,8 +37,17 @@ GROUPS = {
 }  # fmt: skip
 
 HOSTILE = {
-    # An endless loop that pytest-timeout can interrupt (SIGALRM), in one case only.
+    # An endless loop that pytest-timeout can interrupt (SIGALRM), in one case only; an
+    # exception; a memory hog (the address-space limit turns it into a MemoryError).
     "loop": {
+        "ex04_kalman.py": """
+            def kf_predict(x, P, F, Q):
+                raise ValueError("shapes do not match")
+
+
+            def kf_update(x, P, z, H, R):
+                return bytearray(8 * 2**30)
+        """,
         "ex07_avoidance.py": """
             def avoid(sonar_left, sonar_right, security=0.3):
                 while security != 0.3:
@@ -207,6 +216,13 @@ def test_hostile_submissions_are_contained(class_results) -> None:
     assert {t["status"] for n, t in loop.items() if n != "test_security_distance_is_used"} == {
         "passed"
     }, loop
+    raised = _tests(res["loop"], "ex04_kalman")
+    msg = raised["test_predict_matches_filterpy"]["message"]
+    assert "ValueError: shapes do not match" in msg and "ex04_kalman.py, line 2" in msg, msg
+    msg = raised["test_update_matches_filterpy"]["message"]
+    assert msg.startswith("MemoryError") and "ex04_kalman.py, line 6" in msg, msg
+    missing = _tests(res["sleeper"], "ex01_motion")["test_compose_hand_worked"]["message"]
+    assert missing.startswith("ex01_motion.py has no function compose()"), missing
     sleeper = _tests(res["sleeper"], "ex01_motion")["test_wrap_angle"]
     assert sleeper["status"] == "timeout" and "blocked the timeout" in sleeper["message"], sleeper
     crashy = res["crashy"]["exercises"]
@@ -299,6 +315,22 @@ def test_run_exercise_tests_prints_and_returns(capsys) -> None:
     out = capsys.readouterr().out
     assert r["score"] == r["max"] > 0 and set(r) == {"score", "max", "tests"}
     assert "ex03_landmarks" in out and "well done" in out
+
+
+def test_grade_cli_writes_json_and_gradescope(tmp_path, capsys) -> None:
+    js, gs = tmp_path / "r.json", tmp_path / "results.json"
+    argv = ["--impl", "solutions", "-e", "07", "--json", str(js), "--gradescope", str(gs)]
+    assert grading.main(argv) == 0
+    out = capsys.readouterr().out
+    assert "ex07_avoidance" in out and "(100 %)" in out
+    r = json.loads(js.read_text())
+    assert list(r["exercises"]) == ["ex07_avoidance"] and r["total"] == r["max"] > 0
+    g = json.loads(gs.read_text())
+    assert g["score"] == r["total"] and len(g["tests"]) == len(
+        r["exercises"]["ex07_avoidance"]["tests"]
+    )
+    assert grading.main(["--impl", "exercises", "-e", "07", "--fail-under", "50"]) == 1
+    assert "not attempted yet" in capsys.readouterr().out
 
 
 def test_grade_cli_errors_are_clear(tmp_path, capsys, monkeypatch) -> None:
