@@ -59,6 +59,7 @@ __all__ = [
     "grade",
     "grade_class",
     "run_exercise_tests",
+    "load_exercise_module",
     "format_scoreboard",
     "to_gradescope",
     "write_gradebook_csv",
@@ -459,6 +460,22 @@ def to_gradescope(result: dict) -> dict:
         "stdout_visibility": "hidden",
         "tests": tests,
     }
+
+
+def load_exercise_module(exercise: str | int, impl: str | os.PathLike[str] | None = None):
+    """Import an implementation's exercise module by path (for notebooks: your functions).
+
+    ``load_exercise_module("ex02")`` → the module ``exercises/ex02_kmeans.py``; ``impl`` as in
+    :func:`run_exercise_tests` (None → ``$NAO_TEACH_IMPL``, else ``"exercises"``). Each call
+    imports the file afresh, so edits made since the last call are seen. Raises
+    ``nao_teach.pytest_plugin.ImplLoadError`` with a clear message when the file is missing
+    or does not import.
+    """
+    from nao_teach.pytest_plugin import load_impl_module
+
+    impl = impl or os.environ.get("NAO_TEACH_IMPL") or "exercises"
+    key = _normalise_exercise(exercise, exercise_names())
+    return load_impl_module(resolve_impl(impl), key)
 
 
 def run_exercise_tests(exercise: str | int, impl: str | os.PathLike[str] | None = None) -> dict:

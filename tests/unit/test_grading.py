@@ -317,6 +317,15 @@ def test_run_exercise_tests_prints_and_returns(capsys) -> None:
     assert "ex03_landmarks" in out and "well done" in out
 
 
+def test_load_exercise_module_for_notebooks(monkeypatch) -> None:
+    monkeypatch.setenv("NAO_TEACH_IMPL", "solutions")
+    mod = grading.load_exercise_module(6)
+    assert mod.pi_step(0.01, 0.5) == (0.1, 0.51)
+    stub = grading.load_exercise_module("ex06_pi", impl="exercises")
+    with pytest.raises(NotImplementedError, match="Exercise 06.1"):
+        stub.pi_step(0.01, 0.5)
+
+
 def test_grade_cli_writes_json_and_gradescope(tmp_path, capsys) -> None:
     js, gs = tmp_path / "r.json", tmp_path / "results.json"
     argv = ["--impl", "solutions", "-e", "07", "--json", str(js), "--gradescope", str(gs)]
