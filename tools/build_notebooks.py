@@ -1535,6 +1535,311 @@ va.show(va.animate_run("aisl_lab", r.true_path, est_poses=r.est_path, times=r.ti
     ]
 
 
+# =============================================================================== 08 mission
+def nb_08() -> list:
+    return [
+        md(
+            r"""
+# 08 · The full mission: the loop of paper Fig. 7, with your pieces
+
+**Objectives**
+
+* assemble the navigation loop of paper Fig. 7 from the pieces you wrote — **exercise 08**;
+* run it in the room with the obstacle, and read its numbers (goal error, estimation and
+  tracking RMSE, NEES, collisions);
+* plug your exercises 05–07 into the package's full mission.
+
+Every control period $T = 0.1$ s the NAO
+
+1. reads its **odometry** → the increment $\delta$ (exercise 01);
+2. **looks**: laser k-means objects + camera marks → landmark measurements and obstacles
+   (exercises 02–03);
+3. **estimates** with EKF-SLAM: predict with $\delta$, update known landmarks, add new ones
+   (exercise 05);
+4. **decides**: at the goal? stop. An obstacle inside 0.3 m? the sonar reflex (exercise 07).
+   Else the PI law steers (exercise 06);
+5. **moves**: `ALMotion.move(vx, vy, ω)`.
+"""
+        ),
+        setup("ex08_mission"),
+        code(
+            """
+from nao_teach import mission
+from nao_teach.control import avoidance, pi
+from nao_teach.estimation import ekf_slam
+
+ex05 = vwid.load_exercise("ex05_ekf_slam", IMPL)
+ex06 = vwid.load_exercise("ex06_pi", IMPL)
+ex07 = vwid.load_exercise("ex07_avoidance", IMPL)
+pieces = dict(
+    predict=vwid.attempt(ex05.predict, ekf_slam.predict_odometry),
+    update=vwid.attempt(ex05.update, lambda x, P, z, j, R: ekf_slam.update(x, P, z, j, R)[:2]),
+    add_landmark=vwid.attempt(ex05.add_landmark, ekf_slam.add_landmark),
+    pi_step=vwid.attempt(ex06.pi_step, lambda e, s, kp, Ti, T, eps, u0: pi.pi_step(
+        e, s, kp=kp, Ti=Ti, T=T, eps=eps, u0=u0)),
+    avoid=vwid.attempt(ex07.avoid, avoidance.avoid),
+)
+"""
+        ),
+        md(
+            r"""
+### Your turn — exercise 08
+
+In `exercises/ex08_mission.py`:
+
+* `mission_steps(predict, update, add_landmark, pi_step, avoid)` — gather your functions;
+* `slam_step(x, P, index, delta_R, Q, measurements, steps)` — one period of estimation;
+* `control_step(x, goal, integral, sonar_left, sonar_right, steps, ...)` — goal? obstacle?
+  else PI on the heading error;
+* `run(session, goal, steps)` — the loop itself, on any NAOqi session.
+
+Your loop, on the room without the obstacle:
+"""
+        ),
+        code(
+            """
+steps = vwid.try_student(
+    ex.mission_steps, **pieces,
+    fallback=lambda **kw: mission.MissionSteps(**{k: f for k, f in kw.items() if f is not None}),
+)
+session = nao_teach.connect("sim://aisl_lab_no_obstacle", seed=3)
+mine = vwid.try_student(ex.run, session, np.array([3.0, 0.0]), steps, 40.0 if FAST else 90.0)
+ax = vw.world_axes("aisl_lab_no_obstacle")
+vw.draw_world(ax, "aisl_lab_no_obstacle")
+if mine is not None:
+    vp.plot_trajectory(ax, mine["path"], label=f"your loop's estimate ({mine['status']})")
+    ax.legend(fontsize=8)
+vw.draw_robot(ax, session.service("NaoTeachSim").getTruePose(), label="true final pose")
+plt.show()
+"""
+        ),
+        md(
+            r"""
+## The package's mission with your pieces: `aisl_lab` with its obstacle
+
+`nao_teach.mission.run_mission` adds what a robot needs around the same pieces: gating of
+outliers, confirmation of new landmarks, a three-axis path follower, a stop-and-turn state
+machine. The numbers are those of `nao-teach demo` (DESIGN §6).
+"""
+        ),
+        code(
+            """
+session = nao_teach.connect("sim://aisl_lab", seed=1)
+run = mission.run_mission(session, steps=mission.MissionSteps(**pieces), seed=1)
+metrics = mission.mission_metrics(run)
+print(run.status, "-", run.message)
+for key in ("reached_goal", "goal_error_m", "estimation_rmse_m", "tracking_rmse_m",
+            "collisions", "objects_moved", "duration_s", "nees_mean"):
+    print(f"  {key:18s} {metrics[key]}")
+ax = vw.world_axes("aisl_lab", figsize=(8, 4.5))
+vw.draw_world(ax, session.backend.world)
+vp.plot_trajectories(ax, {"reference": run.reference, "truth": run.true_path,
+                          "odometry": run.odo_path})
+vp.plot_trajectory(ax, run.est_path, covs=run.est_cov, every=30, label="EKF-SLAM")
+ids = sorted(run.landmarks)
+vp.plot_landmark_estimates(ax, [run.landmarks[i] for i in ids],
+                           [run.landmark_covs[i] for i in ids], ids=ids)
+ax.legend(fontsize=7, loc="lower left")
+plt.show()
+"""
+        ),
+        md("### The mission, animated"),
+        code(
+            """
+va.show(va.animate_run("aisl_lab", run.true_path, est_poses=run.est_path, covs=run.est_cov,
+                       odom_poses=run.odo_path, times=run.times,
+                       max_frames=12 if FAST else 50, title="Fig. 7 loop"))
+"""
+        ),
+        md(
+            r"""
+### Try it: the paper's four runs
+
+Open loop or PI, with or without SLAM, reflex or VFH+ avoidance, with or without the obstacle.
+"""
+        ),
+        code(
+            """
+vwid.interactive_plot(
+    lambda ax, room, controller, slam, avoid_mode: (
+        r := mission.run_mission(
+            nao_teach.connect(f"sim://{room}", seed=1),
+            config=mission.MissionConfig(controller=controller, slam=slam, avoidance=avoid_mode),
+            steps=mission.MissionSteps(**pieces), seed=1),
+        m := mission.mission_metrics(r),
+        vw.world_axes(room, ax=ax),
+        vw.draw_world(ax, room),
+        vp.plot_trajectories(ax, {"reference": r.reference, "truth": r.true_path,
+                                  "estimate": r.est_path}),
+        ax.set_title(f"{r.status}: goal error {m['goal_error_m']:.2f} m, "
+                     f"collisions {m['collisions']}"),
+    ),
+    figsize=(7, 4),
+    room=["aisl_lab", "aisl_lab_no_obstacle"],
+    controller=["pi", "open_loop"],
+    slam=True,
+    avoid_mode=["reflex", "vfh", "none"],
+)
+"""
+        ),
+        *grade("ex08"),
+    ]
+
+
+# =============================================================================== 09 real NAO
+def nb_09() -> list:
+    return [
+        md(
+            r"""
+# 09 · The real NAO: the same code on the robot
+
+**Objectives**
+
+* connect to a real NAO (or to a simulated one served over the network) with the same calls;
+* go through the safety checklist before anything moves;
+* know what differs on a robot: no laser head on most NAOs (NAOmarks instead), wall-clock time,
+  real falls;
+* run your loop on the robot.
+"""
+        ),
+        setup(None),
+        md(
+            r"""
+## Safety checklist — before every run
+
+1. The floor is clear, flat and dry; the area is at least 3 m × 2 m; nobody stands in the path.
+2. One person stands by the robot, ready to catch it; another holds the **chest button** (a
+   double press makes NAO rest) or runs `motion.rest()`.
+3. The battery is charged (> 30 %); the joints are not hot (`ALBodyTemperature`).
+4. Start with `Robot(session, speed_cap=0.5)` (the default on a robot), short moves first, and
+   `dry_run=True` to see the commands before sending them.
+5. Use `with robot.session():` — it crouches the robot when the block ends, also on an error or
+   Ctrl-C.
+
+## Connecting
+
+On the robot's network, `nao_teach.connect("tcp://<robot-ip>:9559")` (the robot's IP: press the
+chest button once and it says it). With no robot here, a **served simulation** stands in:
+`nao-teach serve` runs the simulated NAO behind libqi, on a real port, in real time — exactly
+what the robot looks like from your laptop.
+"""
+        ),
+        code(
+            """
+import subprocess
+import sys
+
+from nao_teach.robot import Robot
+
+ROBOT_URL = os.environ.get("NAO_TEACH_ROBOT")  # e.g. "tcp://192.168.1.12:9559"
+server = None
+if ROBOT_URL is None:
+    server = subprocess.Popen(
+        [sys.executable, "-m", "nao_teach.cli", "serve", "--scenario", "aisl_lab",
+         "--port", "0", "--speed", "4", "--seed", "0"],
+        stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+        env={**os.environ, "QI_LOG_LEVEL": "error"},
+    )
+    ROBOT_URL = server.stdout.readline().split()[-1]  # "listening on tcp://127.0.0.1:PORT"
+print("connecting to", ROBOT_URL)
+session = nao_teach.connect(ROBOT_URL)
+robot = Robot(session)
+print("services:", ", ".join(sorted(session.services())))
+print("laser head:", robot.has_laser, "| speed cap:", robot.speed_cap)
+"""
+        ),
+        md(
+            r"""
+## The same calls
+
+`Robot` gives SI units over any session; underneath are NAOqi's own services. A dry run prints
+the motion calls without sending them.
+"""
+        ),
+        code(
+            """
+print("odometry:", np.round(robot.odometry(), 3))
+print("sonar:", np.round(robot.sonar(), 2))
+marks = robot.landmarks()
+for mk in marks:
+    print(f"mark {mk.id}: bearing {np.rad2deg(mk.bearing):.1f}°, range {mk.range:.2f} m")
+Robot(session, dry_run=True).move_to(0.3, 0.0, 0.0)
+with robot.session():
+    robot.move_to(0.3, 0.0, 0.0)
+    print("after moveTo(0.3, 0, 0):", np.round(robot.odometry(), 3))
+"""
+        ),
+        md(
+            r"""
+## What differs: no laser head, NAOmarks
+
+Most NAOs have no URG-04LX. The camera's `ALLandMarkDetection` still sees NAOmarks, with the
+angular size of each mark; with the printed mark's diameter $s$ the range is
+$d = s / (2 \tan(\mathrm{size}_x / 2))$. The range error grows with the distance — a reason the
+paper added the laser.
+"""
+        ),
+        code(
+            """
+from nao_teach.robot import mark_range
+
+vwid.interactive_plot(
+    lambda ax, size, pixel_error: (
+        sx := np.linspace(0.02, 0.4, 200),
+        ax.plot(sx, [mark_range(size, a) for a in sx], label="range from the mark"),
+        px := pixel_error * np.radians(60.9) / 320,  # one pixel of a 320-wide image, in rad
+        ax.fill_between(sx, [mark_range(size, a + px) for a in sx],
+                        [mark_range(size, max(a - px, 1e-3)) for a in sx],
+                        alpha=0.3, label=f"±{pixel_error:g} px at 320 px"),
+        ax.set_xlabel("angular size sizeX [rad]"), ax.set_ylabel("range [m]"),
+        ax.set_ylim(0, 4), ax.legend(fontsize=8),
+    ),
+    figsize=(6, 3.5),
+    size=vwid.float_slider(0.09, 0.03, 0.3, 0.01, "mark diameter [m]"),
+    pixel_error=vwid.float_slider(1.0, 0.0, 4.0, 0.5, "size error [px]"),
+)
+"""
+        ),
+        md(
+            r"""
+## Your loop on the robot
+
+The loop of notebook 08 only talks to the session, so it runs unchanged. On a real NAO start
+with a short goal and `speed_cap=0.5`; the served simulation here walks to the end of the room.
+"""
+        ),
+        code(
+            """
+ex08 = vwid.load_exercise("ex08_mission", IMPL)
+with robot.session():
+    result = vwid.try_student(ex08.run, session, np.array([1.0, 0.0]), None, 15.0 if FAST else 60.0)
+if result is not None:
+    ax = vw.world_axes("aisl_lab")
+    vw.draw_world(ax, "aisl_lab")
+    vp.plot_trajectory(ax, result["path"], label=f"your loop, on {ROBOT_URL} ({result['status']})")
+    ax.legend(fontsize=8)
+    plt.show()
+"""
+        ),
+        code(
+            """
+session.close()
+if server is not None:  # stop the served simulation we started
+    server.terminate()
+    server.wait(timeout=10)
+"""
+        ),
+        md(
+            r"""
+## Grade yourself
+
+All the exercises at once (`nao-teach grade --impl exercises` from a terminal does the same):
+"""
+        ),
+        code('result = vwid.run_graded_tests("all", IMPL)'),
+    ]
+
+
 NOTEBOOKS = {
     "00_welcome": nb_00,
     "01_motion_and_odometry": nb_01,
@@ -1544,6 +1849,8 @@ NOTEBOOKS = {
     "05_ekf_slam": nb_05,
     "06_pi_controller": nb_06,
     "07_obstacle_avoidance": nb_07,
+    "08_full_mission": nb_08,
+    "09_real_nao_lab": nb_09,
 }
 
 

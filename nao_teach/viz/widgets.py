@@ -205,15 +205,19 @@ def interactive_plot(
 
 
 def run_graded_tests(exercise: str, impl: str | None = None) -> Any:
-    """Run ``exercise``'s graded tests (``nao_teach.grading.run_exercise_tests``) and print the
-    scoreboard. ``NAO_TEACH_SKIP_GRADING=1`` skips it (the test suite sets it when it executes
-    the notebooks, because the graded tests run on their own there)."""
+    """Run ``exercise``'s graded tests (``nao_teach.grading.run_exercise_tests``; ``"all"`` for
+    every exercise) and print the scoreboard. ``NAO_TEACH_SKIP_GRADING=1`` skips it (the test
+    suite sets it when it executes the notebooks: the graded tests run on their own there)."""
     if os.environ.get("NAO_TEACH_SKIP_GRADING") == "1":
         print(f"(graded tests of {exercise} skipped: NAO_TEACH_SKIP_GRADING=1)")
         return None
-    from nao_teach.grading import run_exercise_tests
+    from nao_teach import grading
 
-    return run_exercise_tests(exercise, impl=impl_name(impl))
+    if exercise == "all":  # the whole course, one scoreboard
+        result = grading.grade(impl_name(impl))
+        print(grading.format_scoreboard(result))
+        return result
+    return grading.run_exercise_tests(exercise, impl=impl_name(impl))
 
 
 # ----------------------------------------------------------------------------- recording runs
@@ -349,3 +353,51 @@ def run_kalman(
     if component is None:
         return xs, Ps
     return xs[:, component], Ps[:, component, component]
+
+
+def pi_response(
+    law: Callable | None = None,
+    *,
+    kp: float = 0.8,
+    Ti: float = 5.5,
+    eps: float = 0.05,
+    u0: float = 0.1,
+    T: float = 0.1,
+    goal: float = 2.0,
+    duration: float = 60.0,
+    u_max: float | None = 0.1,
+    u_min: float | None = -0.06,
+    anti_windup: bool = False,
+    speed_scale: float = 1.0,
+) -> dict:
+    """A 1-D walk to ``goal`` (m) under the paper's PI law: the toy plant of paper Fig. 4.
+
+    Each period ``T`` the error ``e = goal − x`` gives the command ``U`` (forward speed, clipped
+    to ``[u_min, u_max]``, NAO's backward and forward top speeds), and the robot walks
+    ``x += speed_scale · U · T`` (a stride
+    error ``speed_scale ≠ 1`` is what the controller must absorb). Inside the dead band the law
+    commands ``u0``. ``law`` is a ``pi_step(e, integral, kp, Ti, T, eps, u0) -> (u, integral)``
+    (a student's), None for the package's.
+
+    Returns ``{"t", "x", "e", "u"}`` arrays (N,).
+    """
+    import numpy as np
+
+    from nao_teach.control.pi import PIConfig, PIController
+
+    cfg = PIConfig(
+        kp=kp, Ti=Ti, T=T, eps=eps, u0=u0, u_min=u_min, u_max=u_max, anti_windup=anti_windup
+    )
+    ctl = PIController(cfg, law=law)
+    n = int(round(duration / T))
+    x = 0.0
+    t, xs, es, us = [], [], [], []
+    for k in range(n):
+        e = goal - x
+        u = ctl.step(e)
+        t.append(k * T)
+        xs.append(x)
+        es.append(e)
+        us.append(u)
+        x += speed_scale * u * T
+    return {"t": np.array(t), "x": np.array(xs), "e": np.array(es), "u": np.array(us)}
