@@ -359,23 +359,25 @@ def _grade_in(impl: Path, tdir: Path, chosen: list[str], limits: Limits, work: P
                 verdicts[r["nodeid"]] = r
         if any(r.get("type") == "finished" for r in records):
             break
-        # The process died: charge the running test, skip the rest of its exercise.
-        running = next((n for n in reversed(started) if n not in verdicts), None)
+        # The process died: charge the running test, skip the rest of its exercise. When the
+        # plugin's watchdog ended it, the test already has its "timeout" verdict and the rest
+        # of the exercise is simply run again.
         by_id = {t["nodeid"]: t for t in collected}
-        if running is not None and running in by_id:
+        culprit = started[-1] if started else None
+        if culprit is None or culprit not in by_id:
+            break  # died outside any graded test: nothing to charge; do not loop on it
+        crashed = culprit not in verdicts  # else the watchdog stopped a test that blocked
+        if crashed:
             status, msg = _death(rc, killed, limits, stderr, impl)
-            verdicts[running] = {"status": status, "score": 0.0, "message": msg}
-            ex_name = by_id[running]["exercise"]
-            for t in collected:
-                if t["exercise"] == ex_name and t["nodeid"] not in verdicts:
-                    verdicts[t["nodeid"]] = {
-                        "status": "error",
-                        "score": 0.0,
-                        "message": f"not run: your code stopped Python in {t_name(running)}",
-                    }
-        else:  # died outside any graded test: nothing to charge; do not loop on it
-            if killed:
-                break
+            verdicts[culprit] = {"status": status, "score": 0.0, "message": msg}
+        ex_name = by_id[culprit]["exercise"]
+        for t in collected:
+            if crashed and t["exercise"] == ex_name and t["nodeid"] not in verdicts:
+                verdicts[t["nodeid"]] = {
+                    "status": "error",
+                    "score": 0.0,
+                    "message": f"not run: your code stopped Python in {t_name(culprit)}",
+                }
         pending = [t for t in collected if t["nodeid"] not in verdicts]
         if not pending:
             break
@@ -507,7 +509,11 @@ def _copy_submission(src: Path, dst: Path, limits: Limits) -> list[str]:
     """Copy a student's ``ex*.py`` files (regular, not too large) into ``dst``; return notes."""
     dst.mkdir(parents=True, exist_ok=True)
     notes = []
-    for p in sorted(src.glob("ex*.py")):
+    files = sorted(src.glob("ex*.py"))
+    if not files and (src / "exercises").is_dir():  # a whole checkout handed in
+        files = sorted((src / "exercises").glob("ex*.py"))
+        notes.append("graded the files in exercises/")
+    for p in files:
         if p.is_symlink() or not p.is_file():
             notes.append(f"{p.name}: not a regular file, ignored")
             continue
