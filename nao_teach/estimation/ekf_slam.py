@@ -210,8 +210,12 @@ def predict_odometry(
     x, P : predicted; ``P_rr = F_x P_rr F_xᵀ + F_u Q F_uᵀ``, ``P_rm = F_x P_rm``.
     """
     x, P = _state(x, P)
-    dx, dy, dth = _vec(delta_R, "delta_R", 3).tolist()
-    Q = _cov(Q, "Q", 3)
+    return _predict_odometry_core(x, P, _vec(delta_R, "delta_R", 3), _cov(Q, "Q", 3))
+
+
+def _predict_odometry_core(x: Array, P: Array, delta_R: Array, Q: Array) -> tuple[Array, Array]:
+    """:func:`predict_odometry` on validated inputs (EKFSLAM's own state needs no checks)."""
+    dx, dy, dth = delta_R.tolist()
     # the same as jacobians_odometry / motion_odometry, in scalars (this runs every step)
     th = float(x[2])
     c, s = math.cos(th), math.sin(th)
@@ -861,7 +865,8 @@ class EKFSLAM:
     # -- prediction
     def predict_odometry(self, delta_R: ArrayLike, Q: ArrayLike) -> None:
         """Predict with a robot-frame increment (see :func:`predict_odometry`)."""
-        self._x, self._P = predict_odometry(self._x, self._P, delta_R, Q)
+        d = _vec(delta_R, "delta_R", 3)
+        self._x, self._P = _predict_odometry_core(self._x, self._P, d, _cov(Q, "Q", 3))
 
     def predict_velocity(self, v: float, w: float, dt: float, M: ArrayLike) -> None:
         """Predict with the arc model (see :func:`predict_velocity`)."""
