@@ -882,7 +882,10 @@ class EKFSLAM:
     # -- correction
     def _valid_z(self, z: ArrayLike) -> Array | None:
         z = np.asarray(z, dtype=float)
-        if z.shape != (2,) or not np.all(np.isfinite(z)) or z[0] <= 0.0:
+        if z.shape != (2,):
+            return None
+        r, b = z.tolist()
+        if not (math.isfinite(r) and math.isfinite(b) and r > 0.0):
             return None
         return z
 
