@@ -211,8 +211,11 @@ class PerceptionConfig:
     min_angle, max_angle : laser angle filter [rad] (paper Table 3: −90°…90°)
     segment : breakpoint detector settings
     max_object_size : segments longer than this [m] are walls, not objects
+    single_object_size : without a camera count, a segment no longer than this [m] is one
+        object (k is only searched when a segment could hold two)
     camera_hfov : the camera's horizontal field of view [rad]
     k_max : largest k tried by the automatic choice (silhouette)
+    k_search_n_init : k-means restarts per candidate k in that search
     n_init : k-means restarts
     seed : k-means seed (every call with the same input gives the same output)
     objects, fusion : object extraction and matching settings
@@ -224,8 +227,10 @@ class PerceptionConfig:
     max_angle: float = math.pi / 2
     segment: SegmentConfig = field(default_factory=SegmentConfig)
     max_object_size: float = 0.5
+    single_object_size: float = 0.3
     camera_hfov: float = NAO_HFOV
     k_max: int = 6
+    k_search_n_init: int = 3
     n_init: int = 10
     seed: int = 0
     objects: ObjectConfig = field(default_factory=ObjectConfig)
@@ -262,8 +267,9 @@ def scan_objects(
     (each segment holds at least one object, and as many as the camera sees within its bearing
     span), so a detection beyond the laser's range or outside its view does not split a laser
     object in two, while two objects that touch in the laser's view are told apart. Without
-    camera detections k is chosen automatically by silhouette (:func:`choose_k`), never fewer
-    than the segments (objects the laser sees apart are apart).
+    camera detections k is chosen automatically: one object per segment when no segment is
+    longer than ``single_object_size``, else by silhouette (:func:`choose_k`) over
+    ``n_segments … n_segments + 2`` (objects the laser sees apart are apart).
     """
     cfg = cfg or PerceptionConfig()
     segs = [
@@ -289,14 +295,17 @@ def scan_objects(
             )
             for s in segs
         )
-    elif len(segs) == 1:
-        k = 1
+    elif all(segment_extent(scan.points[s]) <= cfg.single_object_size for s in segs):
+        k = len(segs)  # every segment is too small to hold two objects: nothing to choose
     else:
+        # Some segment may hold touching objects: silhouette over k = n_segs … n_segs + 2
+        # (never fewer clusters than segments), capped by k_max.
+        lo = len(segs)
         k = choose_k(
             pts,
-            range(2, max(cfg.k_max, len(segs)) + 1),
+            range(max(lo, 2), max(lo, min(cfg.k_max, lo + 2)) + 1),
             object_size=0.0,
-            n_init=cfg.n_init,
+            n_init=cfg.k_search_n_init,
             random_state=cfg.seed,
         )
     k = min(max(k, len(segs)), n_pts)
