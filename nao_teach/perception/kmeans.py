@@ -6,8 +6,11 @@ assignments stop changing. :func:`assign_to_nearest_mean` and :func:`update_mean
 steps; :class:`KMeans` wraps them with k-means++ seeding, restarts and scikit-learn's interface.
 
 Why not scikit-learn itself: one scan has a few hundred points and a handful of objects, where
-scikit-learn's fixed cost per call (validation, thread pools) dominates. Here the ``n_init``
-restarts run *together* as one batch of arrays, so a fit costs a few dozen numpy calls.
+scikit-learn's fixed cost per call and per restart (validation, thread pools) dominates. Here the
+``n_init`` restarts run *together* as one batch of arrays — the assignment of every point of
+every restart is one matrix product and one element-wise minimum, the sums of eq. 8 another
+product — and restarts leave the batch as soon as they converge (benchmarks/bench_perception.py
+measures it beside scikit-learn).
 """
 
 from __future__ import annotations
