@@ -25,9 +25,11 @@ whole log runs in a fraction of a second.
 from __future__ import annotations
 
 import argparse
+import io
 import json
 import sys
 import time
+import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -94,6 +96,15 @@ def read_table(path: Path, ncols: int) -> np.ndarray:
         text = path.read_text()
     except (OSError, UnicodeDecodeError) as exc:
         raise DataError(f"{path}: cannot read: {exc}") from None
+    # fast path: numpy's parser; on any problem the line-by-line pass below names the line
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # "empty input" etc.: handled below
+            arr = np.loadtxt(io.StringIO(text), comments="#", ndmin=2, dtype=float)
+        if arr.shape[0] and arr.shape[1] == ncols and np.isfinite(arr).all():
+            return arr
+    except ValueError:
+        pass
     rows = []
     for lineno, line in enumerate(text.splitlines(), 1):
         s = line.split("#", 1)[0].split()
