@@ -89,7 +89,9 @@ class ObjectModel:
     id : landmark id; name : free text
     hue_hist : (n_bins,) normalised hue histogram of the blob's saturated pixels
     chroma : (2,) mean chromaticity ``(r, g) / (r + g + b)``
-    aspect : blob height / width; fill : blob area / bounding-box area
+    aspect : blob height / width; fill : blob area / bounding-box area (the blob's shape; kept
+        in the database but not used by :func:`recognise`, which matches on colour only: an
+        obstacle in front of a landmark cuts its blob and changes the shape, not the colour)
     width_m : real width [m] if known (gives a range from the apparent width)
     """
 
