@@ -1161,10 +1161,19 @@ landmark estimates (+) sit on the true landmarks (green) inside their ellipses.
         ),
         code(
             """
+import functools
+
 steps = mission.MissionSteps(predict=predict, update=update, add_landmark=add_landmark)
-session = nao_teach.connect("sim://aisl_lab_no_obstacle", seed=2)
-run = mission.run_mission(session, config=mission.MissionConfig(controller="open_loop"),
-                          steps=steps, seed=2)
+base = mission.MissionConfig(controller="open_loop")
+q_fields = ("odo_frac_xy", "odo_frac_theta", "odo_theta_per_m", "odo_xy_per_step",
+            "odo_theta_per_step")
+# one mission per Q scale, remembered (the slider below starts from this very run)
+slam_run = functools.lru_cache()(lambda q_scale: mission.run_mission(
+    nao_teach.connect("sim://aisl_lab_no_obstacle", seed=2),
+    config=mission.MissionConfig(controller="open_loop",
+                                 **{f: q_scale * getattr(base, f) for f in q_fields}),
+    steps=steps, seed=2))
+run = slam_run(1.0)
 ax = vw.world_axes("aisl_lab_no_obstacle", figsize=(8, 4.5))
 vw.draw_world(ax, "aisl_lab_no_obstacle")
 vp.plot_trajectories(ax, {"truth": run.true_path, "odometry": run.odo_path})
@@ -1209,16 +1218,9 @@ little.
         ),
         code(
             """
-base = mission.MissionConfig(controller="open_loop")
-q_fields = ("odo_frac_xy", "odo_frac_theta", "odo_theta_per_m", "odo_xy_per_step",
-            "odo_theta_per_step")
 vwid.interactive_plot(
     lambda ax, q_scale: (
-        r := mission.run_mission(
-            nao_teach.connect("sim://aisl_lab_no_obstacle", seed=2),
-            config=mission.MissionConfig(controller="open_loop",
-                                         **{f: q_scale * getattr(base, f) for f in q_fields}),
-            steps=steps, seed=2),
+        r := slam_run(q_scale),
         vp.plot_consistency(ax, r.times, r.nees, dof=3, kind=f"pose NEES, Q × {q_scale:g}"),
     ),
     figsize=(7, 3.2),
@@ -1468,13 +1470,19 @@ the path.
         ),
         code(
             """
-runs = {}
-for mode in ("reflex", "vfh"):
-    s = nao_teach.connect("sim://aisl_lab", seed=1)
-    runs[mode] = mission.run_mission(
-        s, config=mission.MissionConfig(avoidance=mode),
-        steps=mission.MissionSteps(avoid=avoid), seed=1,
-    )
+import functools
+
+# one reflex mission per security distance, remembered (the slider below starts from 0.3)
+reflex_run = functools.lru_cache()(lambda security: mission.run_mission(
+    nao_teach.connect("sim://aisl_lab", seed=1),
+    config=mission.MissionConfig(reflex=avoidance.AvoidanceConfig(security=security)),
+    steps=mission.MissionSteps(avoid=avoid), seed=1))
+runs = {
+    "reflex": reflex_run(0.3),
+    "vfh": mission.run_mission(nao_teach.connect("sim://aisl_lab", seed=1),
+                               config=mission.MissionConfig(avoidance="vfh"),
+                               steps=mission.MissionSteps(avoid=avoid), seed=1),
+}
 fig, axes = plt.subplots(1, 2, figsize=(12, 3.8))
 for ax, (mode, r) in zip(axes, runs.items()):
     m = mission.mission_metrics(r)
@@ -1499,11 +1507,7 @@ everything.
             """
 vwid.interactive_plot(
     lambda ax, security: (
-        r := mission.run_mission(
-            nao_teach.connect("sim://aisl_lab", seed=1),
-            config=mission.MissionConfig(reflex=avoidance.AvoidanceConfig(security=security)),
-            steps=mission.MissionSteps(avoid=avoid), seed=1,
-        ),
+        r := reflex_run(security),
         vw.world_axes("aisl_lab", ax=ax),
         vw.draw_world(ax, "aisl_lab"),
         vp.plot_trajectories(ax, {"reference": r.reference, "truth": r.true_path}),
@@ -1624,8 +1628,16 @@ machine. The numbers are those of `nao-teach demo` (DESIGN §6).
         ),
         code(
             """
-session = nao_teach.connect("sim://aisl_lab", seed=1)
-run = mission.run_mission(session, steps=mission.MissionSteps(**pieces), seed=1)
+import functools
+
+# (session, result) of one mission per setting, remembered (the slider below starts here)
+mission_run = functools.lru_cache()(lambda room, controller, slam, avoid_mode: (
+    s := nao_teach.connect(f"sim://{room}", seed=1),
+    mission.run_mission(s, config=mission.MissionConfig(controller=controller, slam=slam,
+                                                        avoidance=avoid_mode),
+                        steps=mission.MissionSteps(**pieces), seed=1),
+))
+session, run = mission_run("aisl_lab", "pi", True, "reflex")
 metrics = mission.mission_metrics(run)
 print(run.status, "-", run.message)
 for key in ("reached_goal", "goal_error_m", "estimation_rmse_m", "tracking_rmse_m",
@@ -1662,10 +1674,7 @@ Open loop or PI, with or without SLAM, reflex or VFH+ avoidance, with or without
             """
 vwid.interactive_plot(
     lambda ax, room, controller, slam, avoid_mode: (
-        r := mission.run_mission(
-            nao_teach.connect(f"sim://{room}", seed=1),
-            config=mission.MissionConfig(controller=controller, slam=slam, avoidance=avoid_mode),
-            steps=mission.MissionSteps(**pieces), seed=1),
+        r := mission_run(room, controller, slam, avoid_mode)[1],
         m := mission.mission_metrics(r),
         vw.world_axes(room, ax=ax),
         vw.draw_world(ax, room),

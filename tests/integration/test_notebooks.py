@@ -32,11 +32,16 @@ FRIENDLY = "is not written yet"
 pytestmark = pytest.mark.timeout(400)
 
 RUNNER = r"""
-import sys, nbformat
+import os, sys, nbformat
+from jupyter_client.manager import KernelManager
 from nbclient import NotebookClient
-src, dst, cwd = sys.argv[1:4]
+src, dst, cwd, scratch = sys.argv[1:5]
 nb = nbformat.read(src, as_version=4)
-client = NotebookClient(nb, timeout=120, kernel_name="python3", allow_errors=False,
+# IPC transport: no TCP ports, so parallel kernels cannot race for the same port.
+km = KernelManager(kernel_name="python3", transport="ipc")
+km.ip = os.path.join(scratch, "kernel-ipc")
+km.connection_file = os.path.join(scratch, "kernel.json")
+client = NotebookClient(nb, km=km, timeout=120, startup_timeout=120, allow_errors=False,
                         store_widget_state=True, resources={"metadata": {"path": cwd}})
 try:
     client.execute()
@@ -60,9 +65,19 @@ def _env(impl: str) -> dict[str, str]:
 
 def _execute(name: str, impl: str, out_dir: Path) -> dict:
     dst = out_dir / f"{name}.{impl}.ipynb"
+    scratch = out_dir / f"{name}.{impl}.kernel"
+    scratch.mkdir()
     t0 = time.perf_counter()
     proc = subprocess.run(
-        [sys.executable, "-c", RUNNER, str(NB_DIR / f"{name}.ipynb"), str(dst), str(NB_DIR)],
+        [
+            sys.executable,
+            "-c",
+            RUNNER,
+            str(NB_DIR / f"{name}.ipynb"),
+            str(dst),
+            str(NB_DIR),
+            str(scratch),
+        ],
         env=_env(impl),
         capture_output=True,
         text=True,
@@ -186,7 +201,7 @@ def test_notebook_runs(executed, name, impl):
             html = "".join(o.get("data", {}).get("text/html", "") for o in _outputs(c))
             assert "<script" in html, f"{name} ({impl}): the animation was not embedded"
     images = sum("image/png" in o.get("data", {}) for c in nb.cells for o in _outputs(c))
-    assert images >= 1, f"{name} ({impl}): no figure at all"
+    assert images + _widget_images(nb) >= 1, f"{name} ({impl}): no figure at all"
     friendly = sum(_text(c).count(FRIENDLY) for c in nb.cells)
     uses_exercise = any(
         "vwid.load_exercise(" in c.source for c in nb.cells if c.cell_type == "code"
