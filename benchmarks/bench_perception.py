@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 import dataclasses
+import os
 import statistics
 import time
 import warnings
@@ -93,7 +94,8 @@ def bench_kmeans(quick: bool) -> list[Result]:
             ratio=ratio,
             goal=">= 10x faster",
             met=ratio >= 10,
-            note=f"max inertia diff vs sklearn {100 * rel:.2f} %",
+            note=f"max inertia diff vs sklearn {100 * rel:.2f} %; load avg "
+            f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs (threaded sklearn suffers most)",
         )
     ]
     try:  # scikit-learn's best case on small data: one thread (no thread-pool start-up/spin)
