@@ -98,6 +98,16 @@ class Limits:
     test_timeout_s: float | None = None
     max_file_kb: int = 512
 
+    def __post_init__(self) -> None:
+        for name in ("cpu_s", "memory_mb", "wall_s", "total_s", "output_mb", "max_file_kb"):
+            v = getattr(self, name)
+            if not (isinstance(v, int | float) and v > 0):
+                raise ValueError(f"Limits.{name}: must be a number > 0, got {v!r}")
+        if self.test_timeout_s is not None and not self.test_timeout_s > 0:
+            raise ValueError(
+                f"Limits.test_timeout_s: must be > 0 or None, got {self.test_timeout_s!r}"
+            )
+
 
 def tests_dir() -> Path:
     """The folder of graded tests: ``$NAO_TEACH_TESTS`` or the checkout's ``tests/exercises``."""
@@ -324,6 +334,9 @@ def grade(
     tdir = tests_dir()
     known = exercise_names(tdir)
     chosen = known if exercises is None else [_normalise_exercise(e, known) for e in exercises]
+    if not chosen:
+        raise GradingError("no exercise to grade (an empty list was given)")
+    chosen = list(dict.fromkeys(chosen))  # "01" and "ex01_motion" are one exercise
     own_scratch = scratch is None
     work = Path(tempfile.mkdtemp(prefix="nao-teach-grade-")) if own_scratch else Path(scratch)
     work.mkdir(parents=True, exist_ok=True)

@@ -350,3 +350,8 @@ def test_grade_cli_errors_are_clear(tmp_path, capsys, monkeypatch) -> None:
     assert "no graded tests" in capsys.readouterr().err
     with pytest.raises(grading.GradingError, match="unknown exercise"):
         grading._normalise_exercise("ex99", ["ex01_motion"])
+    monkeypatch.delenv("NAO_TEACH_TESTS")
+    with pytest.raises(grading.GradingError, match="no exercise to grade"):
+        grading.grade("solutions", [])
+    with pytest.raises(ValueError, match="Limits.wall_s"):
+        grading.Limits(wall_s=0)
