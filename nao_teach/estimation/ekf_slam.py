@@ -140,12 +140,11 @@ def _state(x: ArrayLike, P: ArrayLike) -> tuple[Array, Array]:
         raise ValueError(f"P: expected shape ({x.size}, {x.size}), got {P.shape}")
     # cheap O(n²) guards (a full PD test would cost more than the update): a sum is NaN/inf
     # if any entry is; a covariance has a non-negative diagonal and is symmetric
-    # sums of squares (BLAS dots): NaN/inf in any entry makes them non-finite, and unlike a
-    # plain sum they cannot meet inf − inf (which would also raise a RuntimeWarning)
-    sx, sP = float(x @ x), float(np.vdot(P, P))
-    if not math.isfinite(sx):
+    # min and max propagate NaN and show ±inf, without the RuntimeWarning a sum would give on
+    # inf − inf, and without the thread start-up a BLAS dot pays on a large P
+    if not (math.isfinite(x.min()) and math.isfinite(x.max())):
         raise ValueError("x: contains NaN or inf")
-    if not math.isfinite(sP):
+    if not (math.isfinite(P.min()) and math.isfinite(P.max())):
         raise ValueError("P: contains NaN or inf")
     if P.diagonal().min() < 0.0:
         raise ValueError(f"P: not a covariance (negative variance {P.diagonal().min():.3g})")
