@@ -625,6 +625,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--submissions", metavar="DIR", help="class mode: one subfolder per student")
     ap.add_argument("-j", "--jobs", type=int, default=2, help="students graded in parallel")
     ap.add_argument("--csv", metavar="FILE", help="class mode: write the gradebook CSV")
+    ap.add_argument(
+        "--feedback", metavar="DIR", help="class mode: write each student's scoreboard to DIR"
+    )
     ap.add_argument("--cpu", type=float, default=Limits.cpu_s, help="CPU seconds per run")
     ap.add_argument("--memory", type=int, default=Limits.memory_mb, help="memory limit [MiB]")
     ap.add_argument("--wall", type=float, default=Limits.wall_s, help="wall-clock per run [s]")
@@ -651,6 +654,13 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"gradebook: {args.csv}")
             if args.json:
                 Path(args.json).write_text(json.dumps(results, indent=1), encoding="utf-8")
+            if args.feedback:
+                fb = Path(args.feedback)
+                fb.mkdir(parents=True, exist_ok=True)
+                for student, r in results.items():
+                    text = r.get("error") or format_scoreboard(r, title=f"grades of {student}")
+                    (fb / f"{student}.txt").write_text(text + "\n", encoding="utf-8")
+                print(f"feedback: {fb}/<student>.txt")
             return 0
         impl = args.impl or os.environ.get("NAO_TEACH_IMPL") or "exercises"
         result = grade(impl, args.exercise, limits)

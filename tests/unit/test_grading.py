@@ -342,6 +342,18 @@ def test_grade_cli_writes_json_and_gradescope(tmp_path, capsys) -> None:
     assert "not attempted yet" in capsys.readouterr().out
 
 
+def test_grade_cli_class_mode_writes_gradebook_and_feedback(tmp_path, capsys) -> None:
+    subs = tmp_path / "subs"
+    (subs / "ann").mkdir(parents=True)
+    shutil.copy(SOLUTIONS / "ex07_avoidance.py", subs / "ann")
+    csv_path, fb = tmp_path / "g.csv", tmp_path / "fb"
+    argv = ["--submissions", str(subs), "-e", "07", "--csv", str(csv_path), "--feedback", str(fb)]
+    assert grading.main(argv) == 0
+    (row,) = list(csv.DictReader(csv_path.open()))
+    assert row["student"] == "ann" and row["total"] == row["max"] == row["ex07_avoidance"] != "0"
+    assert "ok ex07_avoidance" in (fb / "ann.txt").read_text()
+
+
 def test_grade_cli_errors_are_clear(tmp_path, capsys, monkeypatch) -> None:
     assert grading.main(["--impl", str(tmp_path / "nope")]) == 2
     assert "is not a folder" in capsys.readouterr().err
