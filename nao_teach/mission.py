@@ -53,6 +53,7 @@ __all__ = [
     "fast_mode",
     "OdometryCalibration",
     "PAPER_LASER",
+    "wall_directions",
 ]
 
 Array = np.ndarray
@@ -105,6 +106,11 @@ class MissionConfig:
         unambiguously in the gate of a mapped landmark (the laser sees 180°, the camera 61°)
     calibrate_odometry, calibration_prior_m : learn the walk's systematic error per metre
         while two landmarks fix the pose (:class:`OdometryCalibration`)
+    wall_heading, wall_directions, sigma_wall : beyond the paper: the direction of a straight
+        wall seen by the laser updates the heading, given the room's wall directions (mod π;
+        default: those of the scenario's walls). With a single landmark in view the heading is
+        not observable and the walk's systematic curve drives the estimate off; a wall of known
+        direction pins it. ``sigma_wall`` [rad] is that measurement's noise
     vfh_way_halfwidth, vfh_hold_steps, vfh_lookahead : VFH mode takes over when a sector
         within ±``vfh_way_halfwidth`` [rad] of the follower's way is blocked, keeps it for
         ``vfh_hold_steps`` periods after, and aims at the path ``vfh_lookahead`` [m] ahead
@@ -137,6 +143,9 @@ class MissionConfig:
     confirm_distance: float = 0.1
     track_unlabelled: bool = True
     calibrate_odometry: bool = True
+    wall_heading: bool = True
+    wall_directions: tuple[float, ...] | None = None
+    sigma_wall: float = 0.01
     calibration_prior_m: float = 0.3
     vfh_way_halfwidth: float = 0.15
     vfh_hold_steps: int = 15
@@ -181,6 +190,8 @@ class Perception:
     obstacles: Array
     obstacle_radii: Array
     points: Array
+    #: directions (mod π) of straight wall pieces in R [rad] with their lengths [m], (K, 2)
+    walls: Array = field(default_factory=lambda: np.zeros((0, 2)))
 
 
 def _default_predict(x, P, delta_R, Q):
@@ -367,16 +378,19 @@ def perceive(
     P = np.asarray(points_R, dtype=float).reshape(-1, 2)
     out: list[Measurement] = []
     R_laser = np.diag([cfg.sigma_range**2, cfg.sigma_bearing**2])
-    objects = []  # (centre_R (2,), radius, bearing, extent)
+    objects = []  # (ranges (n,), beam offsets from the bearing (n,), bearing, radius)
+    walls = np.zeros((0, 2))
     if len(P):
         ranges = np.hypot(P[:, 0], P[:, 1])
         angles = np.arctan2(P[:, 1], P[:, 0])
         # Objects at the edge of the opening angle are cut by it: their centre is biased.
         lo = max(float(cfg.laser_angle[0]), -2.09) + 3 * _URG_STEP
         hi = min(float(cfg.laser_angle[1]), 2.09) - 3 * _URG_STEP
+        all_segs = _segments(P, ranges, angles)
+        walls = wall_directions(P, all_segs)
         segs = [
             s
-            for s in _segments(P, ranges, angles)
+            for s in all_segs
             if _extent(P[s]) < 0.6 and angles[s].min() > lo and angles[s].max() < hi
         ]
         for s in _kmeans_objects(P, segs):
@@ -419,7 +433,31 @@ def perceive(
         obstacles=np.array(obs).reshape(-1, 2),
         obstacle_radii=np.array(radii),
         points=P,
+        walls=walls,
     )
+
+
+def wall_directions(points: Array, segs: list[np.ndarray], min_length: float = 0.8) -> Array:
+    """Directions of straight wall pieces in a scan: ``(K, 2)`` rows ``[angle mod π, length]``.
+
+    A segment counts when it is at least ``min_length`` long and straight (RMS distance of its
+    points from their principal line below 1 cm, so a corner is not a wall).
+    """
+    out = []
+    for sgi in segs:
+        pts = points[sgi]
+        if len(pts) < 15:
+            continue
+        length = _extent(pts)
+        if length < min_length:
+            continue
+        c = pts - pts.mean(axis=0)
+        w, V = np.linalg.eigh(c.T @ c / len(c))
+        if math.sqrt(max(w[0], 0.0)) > 0.01:
+            continue
+        d = V[:, 1]
+        out.append(((math.atan2(d[1], d[0]) + math.pi / 2) % math.pi - math.pi / 2, length))
+    return np.array(out).reshape(-1, 2)
 
 
 def _centre_range(r_i: Array, delta_i: Array, rho: float) -> float:
@@ -456,6 +494,7 @@ class _SLAM:
         self.rejected = 0
         self.nis: list[float] = []
         self.gate = _chi2_2dof(cfg.gate_prob)
+        self._gate1 = 10.83  # χ² 1 dof, 99.9 %
 
     def predict(self, delta_R: Array, Q: Array) -> None:
         x, P = self.steps.predict(self.x, self.P, delta_R, Q)[:2]
@@ -519,6 +558,29 @@ class _SLAM:
             return "ambiguous"
         return "updated" if self._update(meas.z, self.index[d2s[0][1]], meas.R) else "rejected"
 
+    def observe_wall(self, alpha_R: float, directions: Array, sigma: float) -> bool:
+        """Heading update from a straight wall whose world direction (mod π) is known.
+
+        The wall's direction in W is ``alpha_R + θ``; the nearest of ``directions`` (mod π)
+        is taken as the truth, so the innovation is ``wrap_{±π/2}(d* − alpha_R − θ)``, with
+        ``H = ∂h/∂x`` the unit row on θ. A χ² gate (1 dof) rejects a wall matched to the
+        wrong direction.
+        """
+        th = float(self.x[2])
+        cand = (np.asarray(directions) - alpha_R - th + math.pi / 2) % math.pi - math.pi / 2
+        nu = float(cand[np.argmin(np.abs(cand))])
+        S = float(self.P[2, 2]) + sigma**2
+        if nu * nu / S > self._gate1:
+            self.rejected += 1
+            return False
+        K = self.P[:, 2] / S
+        self.x = self.x + K * nu
+        self.x[2] = float(wrap_angle(self.x[2]))
+        self.P = self.P - np.outer(K, self.P[2, :])
+        self.P = 0.5 * (self.P + self.P.T)
+        self.updates += 1
+        return True
+
     def landmarks(self) -> tuple[dict[int, Array], dict[int, Array]]:
         means, covs = {}, {}
         for lid, j in self.index.items():
@@ -580,6 +642,24 @@ class OdometryCalibration:
         u = np.array([d, raw[2]])
         self.A += np.outer(u, u)
         self.b += u * diff[2]
+
+
+def _wall_directions_of(scen, cfg) -> Array | None:
+    """Known wall directions (mod π) for heading updates, or None when switched off."""
+    if not cfg.wall_heading:
+        return None
+    if cfg.wall_directions is not None:
+        return np.asarray(cfg.wall_directions, dtype=float) % math.pi
+    walls = np.asarray(scen.walls, dtype=float).reshape(-1, 2, 2)
+    if len(walls) == 0:
+        return None
+    d = walls[:, 1] - walls[:, 0]
+    ang = np.arctan2(d[:, 1], d[:, 0]) % math.pi
+    dirs: list[float] = []
+    for a in ang:
+        if all(abs((a - b + math.pi / 2) % math.pi - math.pi / 2) > 0.02 for b in dirs):
+            dirs.append(float(a))
+    return np.array(dirs)
 
 
 def _chi2_2dof(prob: float) -> float:
@@ -676,6 +756,7 @@ def run_mission(
     odo_prev = odo0
     cov0 = np.diag(np.square(cfg.pose_sigma0))
     slam = _SLAM(start, cov0, steps, cfg)
+    wall_dirs = _wall_directions_of(scen, cfg)
     follower = PathFollower(path, replace(cfg.follower, period=T, u0=cfg.u0), law=steps.pi_step)
     reflex = StopAndTurn(cfg.reflex, reflex=steps.avoid)
     vfh = VFHPlanner(cfg.vfh)
@@ -721,6 +802,10 @@ def run_mission(
                 if meas.id is not None and st in ("updated", "initialised"):
                     seen_ids.add(meas.id)
                     last_seen_step[meas.id] = k
+            # Walls of known direction (Manhattan rooms): the longest one fixes the heading.
+            if wall_dirs is not None and len(getattr(per, "walls", ())):
+                best = int(np.argmax(per.walls[:, 1]))
+                slam.observe_wall(float(per.walls[best, 0]), wall_dirs, cfg.sigma_wall)
             # Two or more landmarks this period fix the whole pose: learn the walk's bias.
             if slam.updates - n_upd >= 2:
                 calib.learn(delta, between(x_before, slam.x[:3]))
