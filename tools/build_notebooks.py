@@ -618,27 +618,22 @@ reason why the paper lets the *camera* say which clusters are landmarks.
         ),
         code(
             """
-import gzip
+from nao_teach.datasets import intel
 
-from nao_teach.datasets import data_dir
-
-intel = data_dir() / "IntelResearchLab" / "intel-corrected.log.gz"
-if intel.exists():
-    with gzip.open(intel, "rt") as f:
-        flaser = [line.split() for line in f if line.startswith("FLASER")]
-    scan = np.array([float(v) for v in flaser[100][2:182]])
-    angles = np.deg2rad(np.arange(-90, 90))
+if intel.intel_path().exists():
+    log = intel.load(max_scans=101)
+    scan = log.ranges[100]
     keep = scan < 5.0
-    real = np.column_stack([scan * np.cos(angles), scan * np.sin(angles)])[keep]
+    real = np.column_stack([scan * np.cos(log.angles), scan * np.sin(log.angles)])[keep]
     k_real = km.choose_k(real, range(2, 9), random_state=0)
     means, labels = kmeans(real, k_real, np.random.default_rng(0))
     fig, ax = plt.subplots(figsize=(5, 5))
     vp.plot_clusters(ax, real, labels, means)
     ax.plot(0, 0, "k^", ms=10)
-    ax.set_title(f"Intel lab scan 100 ({len(flaser)} scans in the log): k = {k_real}")
+    ax.set_title(f"Intel lab, scan 100: k = {k_real}")
     plt.show()
 else:
-    print(f"The Intel Research Lab log is not here ({intel}); skipping the real scans.")
+    print(f"The Intel Research Lab log is not here ({intel.intel_path()}); skipping it.")
 """
         ),
         md(
