@@ -101,16 +101,17 @@ def test_result_arrays_are_consistent(runs):
 
 
 @pytest.mark.parametrize("name", scenario_names())
-def test_mission_runs_to_an_end_on_every_shipped_scenario(name):
+def test_mission_runs_to_completion_on_every_shipped_scenario(name):
+    """Every shipped world, with its obstacles and VFH+: to the goal, no collision."""
     scen = load_scenario(name)
-    big = len(reference_path(scen)) > 3
-    r = _run(scen, 0, avoidance="vfh", max_time=60.0 if big else None)
-    assert r.status in ("goal", "timeout", "stuck"), r.message
-    assert r.message
-    assert r.times[-1] <= (60.0 if big else 3 * 2.7 / 0.1 + 30) + 1.0
-    assert set(r.metrics) >= {"reached_goal", "goal_error_m", "nees_mean", "collisions"}
-    if not big:
-        assert r.status == "goal" and r.metrics["collisions"] == 0
+    r = _run(scen, 0, avoidance="vfh")
+    length = float(np.sum(np.hypot(*np.diff(reference_path(scen), axis=0).T)))
+    assert r.status == "goal", r.message
+    assert r.times[-1] <= 3 * length / 0.1 + 30 + 1.0
+    m = r.metrics
+    assert m["collisions"] == 0 and m["reached_goal"], m
+    assert m["estimation_rmse_m"] <= 0.05
+    assert len(r.landmarks) == len(scen.landmarks)  # every landmark got mapped
 
 
 def test_unreachable_goal_ends_with_a_clear_report():
@@ -260,3 +261,28 @@ def test_odometry_calibration_learns_a_systematic_walk_error():
     off = OdometryCalibration(prior_m=None)
     off.learn(np.array([0.01, 0, 0]), np.array([0.02, 0, 0]))
     assert np.array_equal(off.correct(np.array([0.01, 0.0, 0.0])), [0.01, 0.0, 0.0])
+
+
+def test_wall_directions_and_the_heading_update():
+    from nao_teach.mission import _SLAM, MissionConfig, MissionSteps, wall_directions
+
+    rng = np.random.default_rng(0)
+    t = np.linspace(-0.6, 0.6, 120)
+    # A wall 1 m ahead, seen from a robot turned by +0.1 rad: in R it runs at -0.1 + π/2.
+    a = np.pi / 2 - 0.1
+    pts = np.stack([1.0 + t * np.cos(a), t * np.sin(a)], axis=1) + rng.normal(0, 0.003, (120, 2))
+    w = wall_directions(pts, [np.arange(120)])
+    assert w.shape == (1, 2)
+    assert w[0, 0] == pytest.approx((a + np.pi / 2) % np.pi - np.pi / 2, abs=0.01)
+    assert w[0, 1] == pytest.approx(1.2, abs=0.05)
+    corner = np.concatenate([pts[:60], pts[59] + np.stack([t[:60] + 0.6, 0 * t[:60]], axis=1)])
+    assert len(wall_directions(corner, [np.arange(120)])) == 0  # a corner is not a wall
+    # The heading update: estimate θ = 0 with σ 0.1, the wall says θ = 0.1 (walls at 0, π/2).
+    slam = _SLAM(np.zeros(3), np.diag([1e-4, 1e-4, 1e-2]), MissionSteps(), MissionConfig())
+    assert slam.observe_wall(float(w[0, 0]), np.array([0.0, np.pi / 2]), 0.01)
+    assert slam.x[2] == pytest.approx(0.1, abs=0.015)
+    assert slam.P[2, 2] < 2e-4
+    # A wall matched to no known direction within the gate is rejected, state untouched.
+    x0 = slam.x.copy()
+    assert not slam.observe_wall(0.6, np.array([0.0]), 0.001)
+    assert np.array_equal(slam.x, x0)
