@@ -12,6 +12,12 @@ Every control period ``T`` (0.1 s, the laser's rate)::
     move; stop at the goal (or after the last landmark) — or with a clear report when the
     time/step budget runs out or the robot is boxed in, never an endless walk.
 
+Beyond the paper, both switchable in :class:`MissionConfig`: the walk's systematic error is
+learned online while two landmarks fix the pose (:class:`OdometryCalibration`), and straight
+walls of known direction update the heading (with one landmark in view the heading is not
+observable, and a NAO's walk curves). Without them the office scenario's map drifts by tens of
+centimetres; with them the targets hold there too (``benchmarks/bench_mission.py``).
+
 The robot is driven only through :class:`nao_teach.robot.Robot` over the session, so the same
 code runs on the simulator and on a real NAO; the true pose is read from ``NaoTeachSim`` only
 when the session is a simulation, and only for the metrics.
