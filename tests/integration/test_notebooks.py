@@ -4,8 +4,9 @@ with ``NAO_TEACH_IMPL=solutions`` (no error, every figure drawn) and with the un
 
 Each execution is a separate process running nbclient on the venv's ``python3`` kernel with
 ``NAO_TEACH_FAST=1``; they run two at a time. The graded-tests cell is skipped
-(``NAO_TEACH_SKIP_GRADING=1``) because the graded tests run on their own in the suite; the
-browser test (``test_e2e_browser.py``) runs 00_welcome's grader cell for real.
+(``NAO_TEACH_SKIP_GRADING=1``) because the graded tests run on their own in the suite, except
+in one execution (``GRADED_FOR_REAL``), which checks that the cell grades for real headless;
+the browser test (``test_e2e_browser.py``) runs 00_welcome's grader cell too.
 """
 
 from __future__ import annotations
@@ -50,12 +51,18 @@ finally:
 """
 
 
-def _env(impl: str) -> dict[str, str]:
+#: the one execution whose last cell really grades (the others skip it to save time)
+GRADED_FOR_REAL = ("01_motion_and_odometry", "solutions")
+
+
+def _env(name: str, impl: str) -> dict[str, str]:
     env = dict(os.environ)
+    env.pop("NAO_TEACH_SKIP_GRADING", None)
+    if (name, impl) != GRADED_FOR_REAL:
+        env["NAO_TEACH_SKIP_GRADING"] = "1"
     env.update(
         NAO_TEACH_FAST="1",
         NAO_TEACH_IMPL=impl,
-        NAO_TEACH_SKIP_GRADING="1",
         MPLBACKEND="Agg",
         QI_LOG_LEVEL="error",
         PYDEVD_DISABLE_FILE_VALIDATION="1",
@@ -78,7 +85,7 @@ def _execute(name: str, impl: str, out_dir: Path) -> dict:
             str(NB_DIR),
             str(scratch),
         ],
-        env=_env(impl),
+        env=_env(name, impl),
         capture_output=True,
         text=True,
         timeout=300,
@@ -210,4 +217,8 @@ def test_notebook_runs(executed, name, impl):
         assert friendly == 0, f"{name}: the solutions are reported as not written"
     elif uses_exercise:
         assert friendly >= 1, f"{name}: nothing says the exercise is not attempted yet"
-    assert "graded tests" in _text(nb.cells[-1]), f"{name}: the last cell is not the grader"
+    last = _text(nb.cells[-1])
+    if (name, impl) == GRADED_FOR_REAL:
+        assert "100 %" in last and "well done" in last, f"{name}: grader cell printed {last!r}"
+    else:
+        assert "graded tests" in last, f"{name}: the last cell is not the grader"
