@@ -222,3 +222,15 @@ def test_notebook_runs(executed, name, impl):
         assert "100 %" in last and "well done" in last, f"{name}: grader cell printed {last!r}"
     else:
         assert "graded tests" in last, f"{name}: the last cell is not the grader"
+
+
+def test_clear_tool_clears_an_executed_notebook(executed, tmp_path):
+    nb = executed[("00_welcome", "solutions")]["nb"]
+    path = tmp_path / "executed.ipynb"
+    nbformat.write(nb, path)
+    check = [sys.executable, str(ROOT / "tools" / "clear_notebooks.py"), "--check", str(path)]
+    assert subprocess.run(check, capture_output=True, timeout=60).returncode == 1
+    subprocess.run(check[:2] + [str(path)], check=True, capture_output=True, timeout=60)
+    assert subprocess.run(check, capture_output=True, timeout=60).returncode == 0
+    cleared = nbformat.read(path, as_version=4)
+    assert [c.source for c in cleared.cells] == [c.source for c in nb.cells]

@@ -323,3 +323,79 @@ def test_run_graded_tests_can_be_skipped(monkeypatch, capsys):
     monkeypatch.setenv("NAO_TEACH_SKIP_GRADING", "1")
     assert vwid.run_graded_tests("ex01") is None
     assert "skipped" in capsys.readouterr().out
+
+
+# ------------------------------------------------------------------ notebook helpers (runs)
+def test_record_samples_n_plus_one():
+    state = [0]
+    out = vwid.record(lambda: state.__setitem__(0, state[0] + 1), lambda: state[0], 3)
+    assert out == [0, 1, 2, 3]
+    with pytest.raises(ValueError, match="n must be"):
+        vwid.record(lambda: None, lambda: 0, -1)
+
+
+def test_open_loop_walk_perfect_robot_ends_on_its_odometry():
+    pytest.importorskip("pymunk")
+    from nao_teach.sim.nao import WalkErrorModel
+
+    run = vwid.open_loop_walk(target=(1.0, 0.0, 0.0), errors=WalkErrorModel.perfect(), seed=0)
+    assert run["odometry"][-1] - run["odometry"][0] == pytest.approx([1.0, 0, 0], abs=2e-3)
+    assert run["truth"][-1] == pytest.approx(run["odometry"][-1], abs=5e-3)
+    drift = vwid.open_loop_walk(target=(1.0, 0.0, 0.0), seed=0, heading_drift=0.3)
+    assert abs(drift["truth"][-1, 1] - drift["odometry"][-1, 1]) > 0.05  # it curves away
+
+
+def test_pi_response_windup_and_anti_windup():
+    wind = vwid.pi_response(anti_windup=False, eps=0.02)
+    clamp = vwid.pi_response(anti_windup=True, eps=0.02)
+    assert wind["x"].max() - 2.0 > 0.5  # the piled-up Σe walks it far past the goal
+    assert clamp["x"].max() - 2.0 < 0.1
+    assert np.all(clamp["u"] <= 0.1 + 1e-12) and np.all(clamp["u"] >= -0.06 - 1e-12)
+
+
+def test_run_kalman_matches_filterpy():
+    filterpy = pytest.importorskip("filterpy.kalman")
+    from nao_teach.estimation import ekf
+
+    F = np.array([[1.0, 0.1], [0.0, 1.0]])
+    H = np.array([[1.0, 0.0]])
+    Q, R = np.diag([1e-4, 1e-3]), np.array([[0.01]])
+    zs = np.random.default_rng(0).normal(size=30).cumsum() * 0.1
+    xs, Ps = vwid.run_kalman(
+        lambda x, P, F, Q: ekf.predict(x, P, F @ x, F, Q),
+        lambda x, P, z, H, R: ekf.update(x, P, z, H @ x, H, R)[:2],
+        zs,
+        F,
+        H,
+        Q,
+        R,
+        np.zeros(2),
+        np.eye(2),
+    )
+    kf = filterpy.KalmanFilter(dim_x=2, dim_z=1)
+    kf.x, kf.P, kf.F, kf.H, kf.Q, kf.R = np.zeros(2), np.eye(2), F, H, Q, R
+    ref = []
+    for z in zs:
+        kf.predict()
+        kf.update(np.array([z]))
+        ref.append(kf.x.copy())
+    assert xs == pytest.approx(np.array(ref), abs=1e-10)
+    est, var = vwid.run_kalman(
+        lambda x, P, F, Q: ekf.predict(x, P, F @ x, F, Q),
+        lambda x, P, z, H, R: ekf.update(x, P, z, H @ x, H, R)[:2],
+        zs,
+        F,
+        H,
+        Q,
+        R,
+        np.zeros(2),
+        np.eye(2),
+        component=0,
+    )
+    assert est == pytest.approx(xs[:, 0]) and var == pytest.approx(Ps[:, 0, 0])
+
+
+def test_reference_kmeans_signature_and_clusters():
+    pts = np.array([[0, 0], [0.05, 0], [2, 2], [2.05, 2]], dtype=float)
+    means, labels = vwid.reference_kmeans(pts, 2, np.random.default_rng(0))
+    assert means.shape == (2, 2) and labels[0] == labels[1] != labels[2] == labels[3]
