@@ -6,8 +6,8 @@
 * :mod:`.vision` — learn and recognise objects in camera images; NAOmark detections.
 * :mod:`.fusion` — landmark or obstacle? (paper Fig. 7) and the whole perception step.
 
-Pure numpy/scipy: no matplotlib, pymunk, qi, files or sockets (``vision.save_db``/``load_db``
-are the only two functions that touch a file).
+Pure numpy/scipy: no matplotlib, pymunk, qi, files or sockets (the recognition database's JSON
+file is read and written by :mod:`nao_teach.datasets.recognition_db`).
 """
 
 from .fusion import (
@@ -29,9 +29,7 @@ from .vision import (
     detections_from_landmark_detected,
     learn,
     learn_background,
-    load_db,
     recognise,
-    save_db,
 )
 
 __all__ = [
@@ -51,8 +49,6 @@ __all__ = [
     "learn",
     "learn_background",
     "recognise",
-    "save_db",
-    "load_db",
     "detections_from_landmark_detected",
     "KMeans",
     "assign_to_nearest_mean",

@@ -2,7 +2,8 @@
 
 *Learn*: from a picture of an object, extract its blob (connected region, bounding box, fill and
 aspect) and its colour signature (hue histogram and mean chromaticity) and keep them in a
-recognition database (:class:`RecognitionDB`, saved as JSON by :func:`save_db`). *Recognise*:
+recognition database (:class:`RecognitionDB`; saved as JSON by
+:func:`nao_teach.datasets.recognition_db.save_db`). *Recognise*:
 find blobs in a new image, compare each with the database, and report a :class:`Detection` with
 the landmark id (``None`` for an unknown blob: an obstacle), its bearing from the pixel column and
 the pinhole camera model (``alpha = atan((cx − u) / f)``, ``f = (W/2) / tan(hfov/2)``, NAO top
@@ -11,13 +12,13 @@ camera hfov = 60.9°) and its apparent angular width.
 A real NAO serves the same interface with NAOmarks: :func:`detections_from_landmark_detected`
 turns ``ALMemory.getData("LandmarkDetected")`` into the same records.
 
-Pure numpy + ``scipy.ndimage.label``; only :func:`save_db` and :func:`load_db` touch a file.
+Pure numpy + ``scipy.ndimage.label``; no file is touched here (the JSON file of the database is
+read and written by :mod:`nao_teach.datasets.recognition_db`).
 """
 
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, replace
 from typing import Any
@@ -40,8 +41,6 @@ __all__ = [
     "learn",
     "learn_background",
     "recognise",
-    "save_db",
-    "load_db",
     "db_to_dict",
     "db_from_dict",
     "detections_from_landmark_detected",
@@ -452,36 +451,6 @@ def db_from_dict(raw: Any, source: str = "<dict>") -> RecognitionDB:
     if any(len(c) != 3 for c in bg):
         raise ValueError(f"{source}: background: each colour must be [r, g, b]")
     return RecognitionDB(tuple(models), bg, int(raw.get("version", 1)))
-
-
-# The only two functions of the perception layer that touch a file (json imported here only).
-
-
-def save_db(db: RecognitionDB, path: str | os.PathLike) -> None:
-    """Write the recognition database to a JSON file."""
-    import json
-
-    with open(path, "w", encoding="utf-8") as fh:
-        json.dump(db_to_dict(db), fh, indent=1)
-
-
-def load_db(path: str | os.PathLike) -> RecognitionDB:
-    """Read a recognition database written by :func:`save_db`.
-
-    Raises
-    ------
-    ValueError
-        Naming the file and the field when the file is not a recognition database.
-    """
-    import json
-
-    src = os.fspath(path)
-    try:
-        with open(src, encoding="utf-8") as fh:
-            raw = json.load(fh)
-    except (OSError, ValueError) as exc:
-        raise ValueError(f"{src}: cannot read a recognition database ({exc})") from None
-    return db_from_dict(raw, src)
 
 
 # -- NAOmarks (a real NAO) ------------------------------------------------------------------

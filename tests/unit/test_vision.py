@@ -8,6 +8,7 @@ import json
 import numpy as np
 import pytest
 
+from nao_teach.datasets.recognition_db import load_db, save_db
 from nao_teach.geometry import range_bearing
 from nao_teach.perception.vision import (
     NAO_HFOV,
@@ -20,9 +21,7 @@ from nao_teach.perception.vision import (
     focal_length_px,
     learn,
     learn_background,
-    load_db,
     recognise,
-    save_db,
 )
 
 pytestmark = pytest.mark.timeout(120)
