@@ -751,7 +751,7 @@ for d in found:
           f"bearing {np.rad2deg(d.bearing):6.1f}°  width {np.rad2deg(d.width):4.1f}°",
           f"range {d.range:.2f} m" if d.range else "")
 fig, ax = plt.subplots(figsize=(5, 3.8))
-vp.plot_image(ax, image, [{"alpha": d.bearing, "beta": 0.0, "size_x": d.width,
+vp.plot_image(ax, image, [{"alpha": d.bearing, "beta": None, "size_x": d.width,
                            "id": d.id if d.is_landmark else "obstacle"} for d in found])
 plt.show()
 """
@@ -773,7 +773,7 @@ vwid.interactive_plot(
         vw.draw_camera_fov(ax[0], world.true_pose(), range_m=3.0),
         vw.draw_robot(ax[0], world.true_pose()),
         vp.plot_image(ax[1], img := sensors.render_image(world, camera), [
-            {"alpha": d.bearing, "beta": 0.0, "size_x": d.width,
+            {"alpha": d.bearing, "beta": None, "size_x": d.width,
              "id": d.id if d.is_landmark else "obstacle"} for d in vision.recognise(img, db)]),
     ),
     ncols=2,

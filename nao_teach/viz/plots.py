@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 from matplotlib.axes import Axes
-from matplotlib.patches import Ellipse
+from matplotlib.patches import Ellipse, Rectangle
 
 from nao_teach.viz.world import COLORS, NAO_HFOV, NAO_VFOV, draw_path
 
@@ -329,8 +329,10 @@ def plot_image(
 
     ``detections`` are rows ``(alpha, beta, ...)`` or ``(alpha, beta, sizeX, sizeY, ..., id)``
     in radians (NAOqi's ``LandmarkDetected`` shape info, alpha positive to the left, beta
-    positive down), or an object/dict with ``alpha``/``beta`` (and optional ``mark_id``/``id``).
-    Angles map to pixels linearly over the field of view.
+    positive down), or an object/dict with ``alpha``/``beta`` (and optional ``size_x``,
+    ``mark_id``/``id``; a non-integer id is shown as is). ``beta=None`` (a bearing only, e.g. a
+    blob found in the image) marks the columns the object spans. Angles map to pixels
+    through the pinhole model, ``u = W/2 − f tan(alpha)`` with ``f = (W/2) / tan(hfov/2)``.
     """
     img = np.asarray(image)
     if img.ndim != 3 or img.shape[2] not in (3, 4):
@@ -341,20 +343,48 @@ def plot_image(
     marks, texts = [], []
     for d in detections if detections is not None else []:
         a, b, sx, mid = _detection_fields(d)
-        u = W / 2 - a / hfov * W
-        v = H / 2 + b / vfov * H
-        r = max(3.0, sx / hfov * W / 2) if sx else 6.0
-        marks.append(ax.add_patch(Ellipse((u, v), 2 * r, 2 * r, fill=False, ec="yellow", lw=2)))
-        if mid is not None:
-            texts.append(ax.text(u, v - r - 2, f"#{mid}", color="yellow", ha="center", fontsize=9))
+        # pinhole camera: f = (W/2) / tan(hfov/2), u = cx - f tan(alpha), v = cy + f_v tan(beta)
+        f_u = (W / 2) / np.tan(hfov / 2)
+        u = W / 2 - f_u * np.tan(a)
+        half = max(3.0, f_u * np.tan(sx / 2)) if sx else 6.0
+        label = (
+            f"#{mid}" if isinstance(mid, (int, np.integer)) else (None if mid is None else str(mid))
+        )
+        if b is None:  # bearing only (e.g. a blob from an image): mark the columns it spans
+            marks.append(
+                ax.add_patch(
+                    Rectangle((u - half, 0), 2 * half, H - 1, fill=False, ec="yellow", lw=2)
+                )
+            )
+            top = 2.0
+        else:
+            v = H / 2 + (H / 2) / np.tan(vfov / 2) * np.tan(b)
+            marks.append(
+                ax.add_patch(Ellipse((u, v), 2 * half, 2 * half, fill=False, ec="yellow", lw=2))
+            )
+            top = v - half - 2
+        if label is not None:
+            texts.append(
+                ax.text(
+                    u,
+                    top,
+                    label,
+                    color="yellow",
+                    ha="center",
+                    bbox={"facecolor": "black", "alpha": 0.5, "pad": 1, "lw": 0},
+                    va="bottom" if b is not None else "top",
+                    fontsize=9,
+                )
+            )
     return {"image": im, "marks": marks, "labels": texts}
 
 
-def _detection_fields(d: Any) -> tuple[float, float, float | None, Any]:
+def _detection_fields(d: Any) -> tuple[float, float | None, float | None, Any]:
     if isinstance(d, Mapping) or hasattr(d, "alpha"):
         get = (lambda k: d.get(k)) if isinstance(d, Mapping) else (lambda k: getattr(d, k, None))
         mid = get("mark_id") if get("mark_id") is not None else get("id")
-        return float(get("alpha")), float(get("beta")), get("size_x") or get("sizeX"), mid
+        beta = None if get("beta") is None else float(get("beta"))
+        return float(get("alpha")), beta, get("size_x") or get("sizeX"), mid
     row = list(d)
     sx = float(row[2]) if len(row) > 2 else None
     mid = row[-1] if len(row) > 4 else None

@@ -249,7 +249,8 @@ def test_plot_image_marks_detection_at_pixel(ax):
     out = vp.plot_image(ax, img, [[0.0, 0.0, 0.1, 0.1, 0.0, 64], [hfov / 4, 0.0, 0.1, 0.1, 0, 3]])
     assert len(out["marks"]) == 2
     assert out["marks"][0].center == pytest.approx((80, 60))
-    assert out["marks"][1].center == pytest.approx((40, 60))  # alpha > 0 is to the left
+    f = 80 / np.tan(hfov / 2)  # pinhole focal length [px]
+    assert out["marks"][1].center == pytest.approx((80 - f * np.tan(hfov / 4), 60))  # left
     assert [t.get_text() for t in out["labels"]] == ["#64", "#3"]
     with pytest.raises(ValueError, match=r"\(H, W, 3\) image"):
         vp.plot_image(ax, np.zeros((4, 4)))
@@ -399,3 +400,12 @@ def test_reference_kmeans_signature_and_clusters():
     pts = np.array([[0, 0], [0.05, 0], [2, 2], [2.05, 2]], dtype=float)
     means, labels = vwid.reference_kmeans(pts, 2, np.random.default_rng(0))
     assert means.shape == (2, 2) and labels[0] == labels[1] != labels[2] == labels[3]
+
+
+def test_plot_image_bearing_only_marks_columns(ax):
+    img = np.zeros((120, 160, 3), np.uint8)
+    out = vp.plot_image(ax, img, [{"alpha": 0.0, "beta": None, "size_x": 0.2, "id": "obstacle"}])
+    (rect,) = out["marks"]
+    assert isinstance(rect, Rectangle) and rect.get_x() + rect.get_width() / 2 == pytest.approx(80)
+    assert rect.get_height() == pytest.approx(119)
+    assert [t.get_text() for t in out["labels"]] == ["obstacle"]
