@@ -102,6 +102,8 @@ class MissionConfig:
         aisl_lab the second landmark is then first ranged only after the pose has drifted,
         and the map inherits that drift
     sigma_range, sigma_bearing : laser landmark measurement noise (R) [m], [rad]
+    shape_spread_gain : weight of the scatter of the per-beam centre ranges in R's range
+        variance (a box taken for a circle gets a looser R); 0 (default) switches it off
     camera_range_frac : camera-only range noise as a fraction of the range (no laser head)
     odo_* : odometry noise model (Q), see :func:`odometry_noise`
     pose_sigma0 : initial pose standard deviations [m, m, rad]
@@ -137,6 +139,7 @@ class MissionConfig:
     laser_angle: tuple[float, float] = (-2.09, 2.09)
     sigma_range: float = 0.006
     sigma_bearing: float = 0.004
+    shape_spread_gain: float = 0.0
     camera_range_frac: float = 0.05
     odo_frac_xy: float = 0.10
     odo_frac_theta: float = 0.10
@@ -419,9 +422,11 @@ def perceive(
             used.add(best)
             r_i, d_i, phi, _ = objects[best]
             rho = 0.5 * float(mark_size(int(m.id)))
-            out.append(
-                Measurement(int(m.id), np.array([_centre_range(r_i, d_i, rho), phi]), R_laser)
-            )
+            D, spread = _centre_range(r_i, d_i, rho, spread=True)
+            # A shape that is not the assumed circle (a box) scatters the per-beam centre
+            # ranges: that scatter enters R, so its biased range is not over-trusted.
+            R_m = R_laser + np.diag([cfg.shape_spread_gain * spread**2, 0.0])
+            out.append(Measurement(int(m.id), np.array([D, phi]), R_m))
         elif len(P) == 0:
             s_r = cfg.camera_range_frac * float(m.range)
             R_cam = np.diag([s_r**2, cfg.sigma_bearing**2])
@@ -466,7 +471,7 @@ def wall_directions(points: Array, segs: list[np.ndarray], min_length: float = 0
     return np.array(out).reshape(-1, 2)
 
 
-def _centre_range(r_i: Array, delta_i: Array, rho: float) -> float:
+def _centre_range(r_i: Array, delta_i: Array, rho: float, spread: bool = False):
     """Range of a round object's centre from the points on its visible arc [m].
 
     A beam at ``δ_i`` from the centre's bearing meets the circle of radius ``ρ`` at ``r_i``;
@@ -476,7 +481,10 @@ def _centre_range(r_i: Array, delta_i: Array, rho: float) -> float:
     """
     s2 = rho**2 - (r_i * np.sin(delta_i)) ** 2
     D = r_i * np.cos(delta_i) + np.sqrt(np.maximum(s2, 0.0))
-    return float(np.median(D))
+    med = float(np.median(D))
+    if not spread:
+        return med
+    return med, float(1.4826 * np.median(np.abs(D - med)))  # (range, robust scatter)
 
 
 def _extent(pts: Array) -> float:
