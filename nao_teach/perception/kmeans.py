@@ -63,70 +63,52 @@ def squared_distances(X: ArrayLike, means: ArrayLike) -> Array:
 
 # -- the two steps of the paper, vectorised over B restarts ------------------------------------
 #
-# Internally the means of B restarts are stacked "cluster-major": row i*B + b of a (k*B, ...)
-# array is mean i of restart b. Then the nearest mean is a minimum over the *first* axis of a
-# (k, B*n) array — k-1 element-wise np.minimum calls — instead of numpy's slow argmin over a
-# short last axis, and eq. 8's sums for every cluster of every restart are one matrix product.
+# The means of B restarts are stacked cluster-major: row i*B + b of a (k*B, ...) array is mean i
+# of restart b. With the points augmented to [x, 1] and the means to [−2m, ‖m‖²], one matrix
+# product gives s = ‖x − m‖² − ‖x‖² for every point, mean and restart; ‖x‖² does not depend on
+# the mean, so eq. 7's nearest mean is the one with the least s, and the minimum over the k means
+# is k − 1 element-wise minima of (B*n,) rows (axis 0 of a (k, B*n) view). Eq. 8 needs no label
+# array: the one-hot membership (s equal to that minimum), as 0/1 floats, times [x, 1] gives
+# every cluster's coordinate sums and count in a second product. A Lloyd round for all restarts
+# is thus two BLAS calls, one reduction and one comparison into preallocated buffers, about a
+# dozen numpy calls whatever k and B: at n ≈ 700 the cost is per call more than per element
+# (numpy's argmin over a short axis alone costs more than the whole round, and so would a loop
+# over restarts or clusters).
 
 
 def _augment(X: Array) -> Array:
     """``[X, 1]`` (n, d+1): the last column counts points in eq. 8's sums."""
-    return np.concatenate([X, np.ones((X.shape[0], 1))], axis=1)
+    Xa = np.empty((X.shape[0], X.shape[1] + 1))
+    Xa[:, :-1] = X
+    Xa[:, -1] = 1.0
+    return Xa
 
 
-def _nearest_onehot(
-    XaT: Array, means_kB: Array, k: int, return_score: bool = False
-) -> NDArray[np.bool_] | tuple[NDArray[np.bool_], Array]:
-    """Eq. 7 for B restarts: (k, B, n) one-hot membership, ``[i, b, p]`` = x_p ∈ S_i of restart b.
+def _augment_means(M: Array, out: Array | None = None) -> Array:
+    """``[−2M, ‖M‖²]`` (r, d+1), so that ``_augment_means(M) @ _augment(X).T`` = ‖x − m‖² − ‖x‖²."""
+    if out is None:
+        out = np.empty((M.shape[0], M.shape[1] + 1))
+    np.multiply(M, -2.0, out=out[:, :-1])
+    out[:, -1] = np.einsum("ij,ij->i", M, M)
+    return out
 
-    Parameters
-    ----------
-    XaT : (d+1, n) augmented points, transposed
-    means_kB : (k*B, d) means, cluster-major
 
-    Notes
-    -----
-    ``‖x − m‖² = ‖x‖² − 2 x·m + ‖m‖²`` and ``‖x‖²`` does not depend on the mean, so the nearest
-    mean minimises ``[−2m, ‖m‖²] · [x, 1]``: one matrix product for all points, means and
-    restarts. A point at equal distance from several means goes to the lowest index i.
+def _first_nearest(H: Array) -> None:
+    """Keep only the first 1 of each column of a (k, m) 0/1 one-hot, in place.
+
+    A point at exactly equal distance from several means goes to the lowest index (eq. 7 puts
+    it in one S_i only). Rare: called only when the counts show a tie.
     """
-    d = means_kB.shape[1]
-    Ma = np.empty((means_kB.shape[0], d + 1))
-    Ma[:, :d] = -2.0 * means_kB
-    Ma[:, d] = np.einsum("ij,ij->i", means_kB, means_kB)
-    n = XaT.shape[1]
-    score = (Ma @ XaT).reshape(k, -1)  # (k, B*n)
-    best = np.minimum.reduce(score, axis=0)
-    onehot = score == best
-    if k > 1 and np.count_nonzero(onehot) != onehot.shape[1]:
-        # Exact ties: keep the first i only, so that each point is in exactly one S_i.
-        seen = np.logical_or.accumulate(onehot, axis=0)
-        onehot[1:] &= ~seen[:-1]
-    onehot = onehot.reshape(k, -1, n)
-    return (onehot, best) if return_score else onehot
+    H[np.cumsum(H, axis=0) > 1.0] = 0.0
 
 
-def _labels_from_onehot(onehot: NDArray[np.bool_]) -> NDArray[np.int64]:
-    """(k, B, n) one-hot → (B, n) cluster indices."""
-    k = onehot.shape[0]
-    return np.tensordot(np.arange(k), onehot, axes=(0, 0)).astype(np.intp)
+def _labels_from_scores(S: Array) -> NDArray[np.intp]:
+    """(k, n) scores of one restart → (n,) index of the least, the lowest on ties (eq. 7)."""
+    # argmin along a contiguous last axis: ~5× faster than along axis 0.
+    return np.ascontiguousarray(S.T).argmin(axis=1)
 
 
-def _sums(Xa: Array, onehot: NDArray[np.bool_]) -> Array:
-    """Eq. 8's sums: (k*B, d+1) rows ``[Σ_{x ∈ S_i} x, |S_i|]`` (cluster-major)."""
-    k, B, n = onehot.shape
-    # (bool → uint8 view → float is about twice as fast as bool → float.)
-    return onehot.reshape(k * B, n).view(np.uint8).astype(float) @ Xa
-
-
-def _means(S: Array) -> tuple[Array, Array]:
-    """(k*B, d+1) sums → means (k*B, d) (NaN where a cluster is empty) and counts (k*B,)."""
-    counts = S[:, -1]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return S[:, :-1] / counts[:, None], counts
-
-
-def assign_to_nearest_mean(X: ArrayLike, means: ArrayLike) -> NDArray[np.int64]:
+def assign_to_nearest_mean(X: ArrayLike, means: ArrayLike) -> NDArray[np.intp]:
     """Assignment step, paper eq. 7: ``S_i = {x_p : ‖x_p − m_i‖ ≤ ‖x_p − m_j‖ ∀ j}``.
 
     Parameters
@@ -148,8 +130,7 @@ def assign_to_nearest_mean(X: ArrayLike, means: ArrayLike) -> NDArray[np.int64]:
     m = np.atleast_2d(np.asarray(means, dtype=float))
     if X.shape[1] != m.shape[1]:
         raise ValueError(f"assign_to_nearest_mean: X has {X.shape[1]} dims, means {m.shape[1]}")
-    onehot = _nearest_onehot(_augment(X).T, m, m.shape[0])
-    return _labels_from_onehot(onehot)[0]
+    return _labels_from_scores(_augment_means(m) @ _augment(X).T)
 
 
 def update_means(
@@ -184,8 +165,11 @@ def update_means(
         raise ValueError(
             f"update_means: labels must be in 0..{k - 1}, got {lab.min()}..{lab.max()}"
         )
-    onehot = lab[None, None, :] == np.arange(k)[:, None, None]  # (k, 1, n)
-    means, counts = _means(_sums(_augment(X), onehot))
+    lab = lab.astype(np.intp)
+    counts = np.bincount(lab, minlength=k)
+    sums = np.stack([np.bincount(lab, weights=X[:, j], minlength=k) for j in range(X.shape[1])], 1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        means = sums.reshape(k, X.shape[1]) / counts[:, None]
     return means, counts.astype(np.int64)
 
 
@@ -209,45 +193,64 @@ def kmeans_plus_plus(
         When every point already coincides with a chosen mean: fewer distinct points than
         ``n_clusters``.
     """
-    n, d = X.shape
-    B = int(n_init)
-    L = int(n_trials) if n_trials is not None else 2 + int(np.log(n_clusters))
-    XaT = np.ascontiguousarray(_augment(X).T)  # (d+1, n)
-    x2 = (X * X).sum(axis=1)
-    centers = np.empty((B, n_clusters, d))
-    offsets = np.arange(B) * n
+    X = np.asarray(X, dtype=float)
+    XaT = np.ascontiguousarray(_augment(X).T)
+    return _kmeans_plus_plus(X, XaT, _augment_means(X), int(n_clusters), int(n_init), rng, n_trials)
 
-    def dist2(pick: NDArray[np.int64]) -> Array:
-        """Squared distances (len(pick), n) of all points to the points ``pick``."""
-        Ca = np.empty((pick.size, d + 1))
-        Ca[:, :d] = -2.0 * X[pick]
-        Ca[:, d] = x2[pick]
-        dc = Ca @ XaT  # ‖x − c‖² − ‖x‖²
-        dc += x2
-        return np.maximum(dc, 0.0, out=dc)  # rounding can make a coincident point negative
 
-    pick = rng.integers(0, n, size=B)
-    centers[:, 0] = X[pick]
-    D2 = dist2(pick)  # (B, n) squared distance of each point to its nearest chosen mean
-    for c in range(1, n_clusters):
+def _kmeans_plus_plus(
+    X: Array,
+    XaT: Array,
+    XaM: Array,
+    k: int,
+    B: int,
+    rng: np.random.Generator,
+    n_trials: int | None = None,
+) -> Array:
+    """:func:`kmeans_plus_plus` on precomputed ``XaT = [X, 1]ᵀ`` and ``XaM = [−2X, ‖X‖²]``."""
+    n = X.shape[0]
+    L = int(n_trials) if n_trials is not None else 2 + int(np.log(k))
+    x2 = XaM[:, -1]
+    rows = np.arange(B)
+    lo = np.repeat(rows * n, L)  # restart b's candidates live in [b*n, b*n + n) of the flat cumsum
+    hi = lo + (n - 1)
+    picks = np.empty((B, k), dtype=np.intp)
+    picks[:, 0] = rng.integers(0, n, size=B)
+    # Dm = D² − ‖x‖² (B, n): squared distance to the nearest chosen mean, in the expanded form the
+    # matrix product gives; D2 (clipped at 0 against rounding) is what gets sampled.
+    Dm = XaM[picks[:, 0]] @ XaT
+    D2 = np.add(Dm, x2)
+    np.maximum(D2, 0.0, out=D2)
+    cum = np.empty(B * n + 1)  # [0, cumulative sums of all restarts' D2 rows]
+    cum[0] = 0.0
+    for c in range(1, k):
         # One cumulative sum over all restarts' rows; restart b draws in its own stretch.
-        cum = np.cumsum(D2.ravel())
-        ends = cum[offsets + n - 1]
-        starts = ends - D2.sum(axis=1)
-        if np.any(ends - starts <= 0.0):
-            raise ValueError(
-                f"KMeans: n_clusters={n_clusters} is more than the {c} distinct points in X"
-            )
-        u = starts[:, None] + rng.random((B, L)) * (ends - starts)[:, None]  # (B, L)
-        cand = np.searchsorted(cum, u.ravel(), side="right") - np.repeat(offsets, L)
-        cand = np.clip(cand, 0, n - 1)
-        dc = dist2(cand).reshape(B, L, n)
-        pot = np.minimum(dc, D2[:, None, :]).sum(axis=2)  # (B, L) potential after each candidate
-        best = np.argmin(pot, axis=1)
-        pick = cand.reshape(B, L)[np.arange(B), best]
-        centers[:, c] = X[pick]
-        np.minimum(D2, dc[np.arange(B), best], out=D2)
-    return centers
+        np.cumsum(D2, out=cum[1:])
+        starts = cum[0 : B * n : n]
+        width = cum[n::n] - starts
+        if not width.min() > 0.0:
+            raise ValueError(f"KMeans: n_clusters={k} is more than the {c} distinct points in X")
+        u = rng.random((B, L))
+        u *= width[:, None]
+        u += starts[:, None]
+        # cum[j] ≤ u < cum[j+1] picks flat point j: never one with D2 = 0 (a chosen mean).
+        cand = np.searchsorted(cum, u.ravel(), side="right")
+        cand -= 1
+        np.clip(cand, lo, hi, out=cand)
+        cand -= lo
+        dc = XaM[cand] @ XaT  # (B*L, n) candidates' d² − ‖x‖²
+        if L > 1:
+            dc3 = dc.reshape(B, L, n)
+            np.minimum(dc3, Dm[:, None, :], out=dc3)
+            best = dc3.sum(axis=2).argmin(axis=1)  # least potential Σ min(D², d²)
+            Dm = dc3[rows, best]
+            picks[:, c] = cand.reshape(B, L)[rows, best]
+        else:
+            np.minimum(Dm, dc, out=Dm)
+            picks[:, c] = cand
+        np.add(Dm, x2, out=D2)
+        np.maximum(D2, 0.0, out=D2)
+    return X[picks]
 
 
 def _n_distinct(X: Array, at_least: int | None = None) -> int:
@@ -263,20 +266,98 @@ def _n_distinct(X: Array, at_least: int | None = None) -> int:
     return int(np.unique(X, axis=0).shape[0])
 
 
-def _first_of_duplicates(means_kB: Array, k: int) -> NDArray[np.bool_]:
-    """(B,) True for the first restart of each group with equal sets of means (in any order).
+def _lloyd(
+    X: Array, Xa: Array, XaT: Array, init: Array, max_iter: int, limit: float
+) -> tuple[Array, NDArray[np.int64]]:
+    """Alternate eq. 7 and eq. 8 for all restarts until each converges.
 
-    Equal sets of means give the same partition, hence identical rounds from then on.
+    Parameters
+    ----------
+    X : (n, d) points; Xa (n, d+1) and XaT (d+1, n) the augmented points and their transpose
+    init : (B, k, d) initial means of the B restarts
+    limit : a restart has converged when the squared shift of its means is ≤ this. When no
+        assignment changes, eq. 8 gives the very same means (shift 0): the paper's rule is
+        included.
+
+    Returns
+    -------
+    means (B, k, d) and rounds run (B,) of every restart.
     """
-    m = means_kB.reshape(k, -1, means_kB.shape[1])
-    key = np.sort(m[..., 0] + 1e6 * m[..., -1], axis=0).T  # (B, k)
-    seen: set[bytes] = set()
-    first = np.ones(key.shape[0], dtype=bool)
-    for b in range(key.shape[0]):
-        h = key[b].tobytes()
-        first[b] = h not in seen
-        seen.add(h)
-    return first
+    B, k, d = init.shape
+    n = X.shape[0]
+    # Buffers for the whole batch; with A restarts still running, rows [0, k*A) are used.
+    Ma = np.empty((k * B, d + 1))
+    S = np.empty((k * B, n))
+    H = np.empty((k * B, n))
+    sums = np.empty((k * B, d + 1))
+    means = np.ascontiguousarray(init.transpose(1, 0, 2)).reshape(k * B, d)
+    out = np.empty((B, k, d))
+    n_iter = np.full(B, max_iter, dtype=np.int64)
+    active = np.arange(B)
+    A = B
+    for it in range(1, max_iter + 1):
+        r = k * A
+        Ma_, S_, H_, sums_ = Ma[:r], S[:r], H[:r], sums[:r]
+        np.multiply(means, -2.0, out=Ma_[:, :d])
+        np.einsum("ij,ij->i", means, means, out=Ma_[:, d])
+        np.matmul(Ma_, XaT, out=S_)  # eq. 7's scores (k*A, n)
+        S2, H2 = S_.reshape(k, A * n), H_.reshape(k, A * n)
+        np.equal(S2, np.minimum.reduce(S2, axis=0), out=H2, casting="unsafe")
+        np.matmul(H_, Xa, out=sums_)  # eq. 8's sums and counts
+        counts = sums_[:, d]
+        if counts.sum() != A * n:  # exact ties: one S_i per point
+            _first_nearest(H2)
+            np.matmul(H_, Xa, out=sums_)
+        if counts.min() > 0.0:
+            new = sums_[:, :d] / counts[:, None]
+        else:
+            new = _reseed_empty(X, S_.reshape(k, A, n), means, sums_)
+        diff = (new - means).reshape(k, A, d)
+        shift = np.einsum("iad,iad->a", diff, diff)  # (A,) squared shift of each restart
+        means = new
+        keep = shift > limit
+        if not keep.all():
+            gone = ~keep
+            m3 = means.reshape(k, A, d)
+            out[active[gone]] = m3[:, gone].transpose(1, 0, 2)
+            n_iter[active[gone]] = it
+            active = active[keep]
+            A = active.size
+            if A == 0:
+                break
+            means = m3[:, keep].reshape(k * A, d)
+    else:
+        out[active] = means.reshape(k, A, d).transpose(1, 0, 2)
+    return out, n_iter
+
+
+def _reseed_empty(X: Array, S3: Array, old: Array, sums: Array) -> Array:
+    """Eq. 8's means, with each empty cluster's mean put on the point farthest from its mean.
+
+    ``S3`` (k, A, n) scores of the assignment, ``old`` (k*A, d) the means it used, ``sums``
+    (k*A, d+1) eq. 8's sums and counts (cluster-major). Points nearest to the other means are
+    not eligible, so that the new mean takes a point of its own.
+    """
+    k, A, _ = S3.shape
+    counts = sums[:, -1]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        new = sums[:, :-1] / counts[:, None]
+    for row in np.flatnonzero(counts == 0):
+        i, b = divmod(int(row), A)
+        own = old[_labels_from_scores(S3[:, b]) * A + b]
+        d2 = ((X - own) ** 2).sum(axis=1)
+        for j in range(k):
+            t = new[j * A + b]
+            if j != i and np.all(np.isfinite(t)):
+                d2[int(np.argmin(((X - t) ** 2).sum(axis=1)))] = -1.0
+        far = int(np.argmax(d2))
+        warnings.warn(
+            f"KMeans: cluster {i} became empty; re-seeded at the farthest point {X[far].tolist()}",
+            EmptyClusterWarning,
+            stacklevel=4,
+        )
+        new[row] = X[far]
+    return new
 
 
 class KMeans:
@@ -304,6 +385,8 @@ class KMeans:
     re-seeded at the point farthest from its current mean, with an :class:`EmptyClusterWarning`,
     so no NaN ever reaches the results. Restarts that converge, or that reach the same set of
     means as another restart, leave the batch; later rounds only pay for those still moving.
+    The restarts are ranked by the inertia of their final means (one more assignment step for
+    all of them), as scikit-learn does.
 
     Examples
     --------
@@ -341,16 +424,16 @@ class KMeans:
             raise ValueError(f"KMeans: {what} must be 2-D (n_points, n_dims), got shape {X.shape}")
         if X.shape[0] == 0:
             raise ValueError(f"KMeans: {what} has no points (shape {X.shape})")
-        if not np.all(np.isfinite(X)):
+        if not np.isfinite(X).all():
             bad = np.flatnonzero(~np.all(np.isfinite(X), axis=1))
             raise ValueError(f"KMeans: {what} has NaN/inf in rows {bad[:10].tolist()}")
         return X
 
-    def _initial_means(self, X: Array, rng: np.random.Generator) -> Array:
+    def _initial_means(self, X: Array, XaT: Array, rng: np.random.Generator) -> Array:
         k = int(self.n_clusters)
         if isinstance(self.init, str):
             if self.init == "k-means++":
-                return kmeans_plus_plus(X, k, int(self.n_init), rng)
+                return _kmeans_plus_plus(X, XaT, _augment_means(X), k, int(self.n_init), rng)
             if self.init == "random":
                 uniq = np.unique(X, axis=0)
                 picks = [rng.choice(uniq.shape[0], k, replace=False) for _ in range(self.n_init)]
@@ -391,98 +474,26 @@ class KMeans:
                     " k-means cannot make more clusters than there are distinct points"
                 )
         rng = np.random.default_rng(self.random_state)
-        init = self._initial_means(X, rng)  # (B, k, d)
-        means_kB = init.transpose(1, 0, 2).reshape(-1, X.shape[1])
-        scale = float(np.mean(X.var(axis=0)))
-        means, n_iter, inertia = self._lloyd(X, means_kB, k, float(self.tol) * scale, 1e-15 * scale)
-        best = int(np.argmin(inertia))
-        self.cluster_centers_ = means[best]
-        self.labels_ = assign_to_nearest_mean(X, means[best])
-        diff = X - self.cluster_centers_[self.labels_]
-        self.inertia_ = float((diff * diff).sum())  # exact, not from the expanded form
-        self.n_iter_ = int(n_iter[best])
-        self.n_features_in_ = X.shape[1]
-        return self
-
-    def _lloyd(
-        self, X: Array, means_kB: Array, k: int, tol: float, floor: float
-    ) -> tuple[Array, NDArray[np.int64], Array]:
-        """Alternate eq. 7 and eq. 8 for all restarts until each converges.
-
-        Convergence: the means stop moving (squared shift ≤ ``tol``). When no assignment
-        changes, eq. 8 gives the very same means, so the paper's rule is included; ``floor``
-        (≈ 1e-15 of the data's variance) absorbs last-bit rounding of the matrix products.
-
-        Returns
-        -------
-        means (B, k, d), rounds run (B,) and inertia (B,) of every restart (the inertia from the
-        expanded distances of the last assignment, good for ranking the restarts).
-        """
         n, d = X.shape
         Xa = _augment(X)
         XaT = np.ascontiguousarray(Xa.T)
-        x2sum = float((X * X).sum())
-        B = means_kB.shape[0] // k
-        out = np.empty((B, k, d))
-        inertia = np.empty(B)
-        n_iter = np.full(B, int(self.max_iter))
-        active = np.arange(B)
-        limit = max(tol, floor)
-        for it in range(1, int(self.max_iter) + 1):
-            onehot, best = _nearest_onehot(XaT, means_kB, k, return_score=True)  # eq. 7
-            S = _sums(Xa, onehot)  # eq. 8's sums and counts
-            counts = S[:, d]
-            if counts.min() > 0:
-                new = S[:, :d] / counts[:, None]
-            else:
-                new = self._reseed_empty(X, onehot, means_kB, _means(S)[0], counts, k)
-            diff = new - means_kB
-            shift = np.einsum("ij,ij->i", diff, diff).reshape(k, -1).sum(axis=0)  # (B,)
-            means_kB = new
-            keep = shift > limit
-            if it % 3 == 0 and active.size > 1:
-                keep &= _first_of_duplicates(means_kB, k)
-            if not keep.all():
-                gone = ~keep
-                m = means_kB.reshape(k, -1, d)
-                out[active[gone]] = m[:, gone].transpose(1, 0, 2)
-                n_iter[active[gone]] = it
-                # Inertia of the assignment that produced these means (a hair above the final).
-                inertia[active[gone]] = best.reshape(-1, n)[gone].sum(axis=1) + x2sum
-                active = active[keep]
-                if active.size == 0:
-                    break
-                means_kB = m[:, keep].reshape(-1, d)
-        else:
-            out[active] = means_kB.reshape(k, -1, d).transpose(1, 0, 2)
-            inertia[active] = best.reshape(-1, n)[keep].sum(axis=1) + x2sum
-        return out, n_iter, inertia
+        init = self._initial_means(X, XaT, rng)  # (B, k, d)
+        Xc = X - X.sum(axis=0) / n
+        scale = float(np.einsum("ij,ij->", Xc, Xc)) / X.size  # mean variance of the coordinates
+        means, n_iter = _lloyd(X, Xa, XaT, init, int(self.max_iter), max(self.tol, 1e-15) * scale)
+        # Rank the restarts by the inertia of their final means: one assignment step for all.
+        B = means.shape[0]
+        S = (_augment_means(means.reshape(B * k, d)) @ XaT).reshape(B, k, n)
+        best = int(np.argmin(np.minimum.reduce(S, axis=1).sum(axis=1)))
+        self.cluster_centers_ = means[best]
+        self.labels_ = _labels_from_scores(S[best])
+        diff = X - self.cluster_centers_[self.labels_]
+        self.inertia_ = float(np.einsum("ij,ij->", diff, diff))  # exact, not the expanded form
+        self.n_iter_ = int(n_iter[best])
+        self.n_features_in_ = d
+        return self
 
-    @staticmethod
-    def _reseed_empty(
-        X: Array, onehot: NDArray, old: Array, new: Array, counts: Array, k: int
-    ) -> Array:
-        """Put each empty cluster's mean on the point farthest from its current mean."""
-        new = new.copy()
-        B = onehot.shape[1]
-        for row in np.flatnonzero(counts == 0):
-            i, b = divmod(int(row), B)
-            labels = _labels_from_onehot(onehot[:, b : b + 1])[0]
-            own = old.reshape(k, B, -1)[labels, b]
-            d2 = ((X - own) ** 2).sum(axis=1)
-            taken = [new[j * B + b] for j in range(k) if j != i]
-            d2[[int(np.argmin(((X - t) ** 2).sum(axis=1))) for t in taken]] = -1.0
-            far = int(np.argmax(d2))
-            warnings.warn(
-                f"KMeans: cluster {i} became empty; re-seeded at the farthest point "
-                f"{X[far].tolist()}",
-                EmptyClusterWarning,
-                stacklevel=4,
-            )
-            new[row] = X[far]
-        return new
-
-    def predict(self, X: ArrayLike) -> NDArray[np.int64]:
+    def predict(self, X: ArrayLike) -> NDArray[np.intp]:
         """Index of the nearest learnt mean of each point of ``X`` (n, d) (eq. 7)."""
         if not hasattr(self, "cluster_centers_"):
             raise ValueError("KMeans: call fit before predict")
@@ -491,7 +502,7 @@ class KMeans:
             raise ValueError(f"KMeans: X has {X.shape[1]} dims, fitted on {self.n_features_in_}")
         return assign_to_nearest_mean(X, self.cluster_centers_)
 
-    def fit_predict(self, X: ArrayLike, y: object = None) -> NDArray[np.int64]:
+    def fit_predict(self, X: ArrayLike, y: object = None) -> NDArray[np.intp]:
         """``fit(X).labels_``."""
         return self.fit(X).labels_
 
