@@ -212,8 +212,8 @@ def _kmeans_plus_plus(
     L = int(n_trials) if n_trials is not None else 2 + int(np.log(k))
     x2 = XaM[:, -1]
     rows = np.arange(B)
-    lo = np.repeat(rows * n, L)  # restart b's candidates live in [b*n, b*n + n) of the flat cumsum
-    hi = lo + (n - 1)
+    rowsL = rows * L
+    lo = np.repeat(rows * n + 1, L)  # restart b's stretch of the flat cumsum starts at b*n + 1
     picks = np.empty((B, k), dtype=np.intp)
     picks[:, 0] = rng.integers(0, n, size=B)
     # Dm = D² − ‖x‖² (B, n): squared distance to the nearest chosen mean, in the expanded form the
@@ -223,28 +223,30 @@ def _kmeans_plus_plus(
     np.maximum(D2, 0.0, out=D2)
     cum = np.empty(B * n + 1)  # [0, cumulative sums of all restarts' D2 rows]
     cum[0] = 0.0
+    starts = cum[0 : B * n : n]
+    ends = cum[n::n]
+    dc = np.empty((B * L, n))
+    dc3 = dc.reshape(B, L, n)
     for c in range(1, k):
         # One cumulative sum over all restarts' rows; restart b draws in its own stretch.
         np.cumsum(D2, out=cum[1:])
-        starts = cum[0 : B * n : n]
-        width = cum[n::n] - starts
-        if not width.min() > 0.0:
+        width = ends - starts
+        if not np.minimum.reduce(width) > 0.0:
             raise ValueError(f"KMeans: n_clusters={k} is more than the {c} distinct points in X")
         u = rng.random((B, L))
-        u *= width[:, None]
-        u += starts[:, None]
+        np.multiply(u, width[:, None], out=u)
+        np.add(u, starts[:, None], out=u)
         # cum[j] ≤ u < cum[j+1] picks flat point j: never one with D2 = 0 (a chosen mean).
         cand = np.searchsorted(cum, u.ravel(), side="right")
-        cand -= 1
-        np.clip(cand, lo, hi, out=cand)
-        cand -= lo
-        dc = XaM[cand] @ XaT  # (B*L, n) candidates' d² − ‖x‖²
+        np.subtract(cand, lo, out=cand)
+        np.clip(cand, 0, n - 1, out=cand)
+        np.matmul(XaM[cand], XaT, out=dc)  # (B*L, n) candidates' d² − ‖x‖²
         if L > 1:
-            dc3 = dc.reshape(B, L, n)
             np.minimum(dc3, Dm[:, None, :], out=dc3)
-            best = dc3.sum(axis=2).argmin(axis=1)  # least potential Σ min(D², d²)
-            Dm = dc3[rows, best]
-            picks[:, c] = cand.reshape(B, L)[rows, best]
+            best = np.add.reduce(dc3, axis=2).argmin(axis=1)  # least potential Σ min(D², d²)
+            best += rowsL
+            Dm = dc[best]
+            picks[:, c] = cand[best]
         else:
             np.minimum(Dm, dc, out=Dm)
             picks[:, c] = cand
@@ -288,35 +290,47 @@ def _lloyd(
     # Buffers for the whole batch; with A restarts still running, rows [0, k*A) are used.
     Ma = np.empty((k * B, d + 1))
     S = np.empty((k * B, n))
-    H = np.empty((k * B, n))
     sums = np.empty((k * B, d + 1))
+    mn = np.empty(B * n)
     means = np.ascontiguousarray(init.transpose(1, 0, 2)).reshape(k * B, d)
     out = np.empty((B, k, d))
     n_iter = np.full(B, max_iter, dtype=np.int64)
     active = np.arange(B)
     A = B
+    minimum, equal, matmul = np.minimum.reduce, np.equal, np.matmul
+    xsum = Xa.sum(axis=0)  # (d+1,) Σ [x, 1] over all points
     for it in range(1, max_iter + 1):
         r = k * A
-        Ma_, S_, H_, sums_ = Ma[:r], S[:r], H[:r], sums[:r]
+        Ma_, S_, sums_ = Ma[:r], S[:r], sums[:r]
         np.multiply(means, -2.0, out=Ma_[:, :d])
         np.einsum("ij,ij->i", means, means, out=Ma_[:, d])
-        np.matmul(Ma_, XaT, out=S_)  # eq. 7's scores (k*A, n)
-        S2, H2 = S_.reshape(k, A * n), H_.reshape(k, A * n)
-        np.equal(S2, np.minimum.reduce(S2, axis=0), out=H2, casting="unsafe")
-        np.matmul(H_, Xa, out=sums_)  # eq. 8's sums and counts
+        if k == 2:
+            # Two means: x is nearer m0 iff s0 − s1 ≤ 0 (a tie goes to 0), one (A, n) product
+            # and one comparison; S_1's sums are all the points' sums minus S_0's.
+            np.subtract(Ma_[:A], Ma_[A:], out=Ma_[A:])
+            g = matmul(Ma_[A:], XaT, out=S_[:A])
+            np.less_equal(g, 0.0, out=g, casting="unsafe")
+            matmul(g, Xa, out=sums_[:A])
+            np.subtract(xsum, sums_[:A], out=sums_[A:])
+        else:
+            matmul(Ma_, XaT, out=S_)  # eq. 7's scores (k*A, n)
+            S2 = S_.reshape(k, A * n)
+            # The one-hot membership overwrites the scores (one buffer: less memory traffic).
+            equal(S2, minimum(S2, axis=0, out=mn[: A * n]), out=S2, casting="unsafe")
+            matmul(S_, Xa, out=sums_)  # eq. 8's sums and counts
+            if np.add.reduce(sums_[:, d]) != A * n:  # exact ties: one S_i per point
+                _first_nearest(S2)
+                matmul(S_, Xa, out=sums_)
         counts = sums_[:, d]
-        if counts.sum() != A * n:  # exact ties: one S_i per point
-            _first_nearest(H2)
-            np.matmul(H_, Xa, out=sums_)
-        if counts.min() > 0.0:
+        if minimum(counts) > 0.0:
             new = sums_[:, :d] / counts[:, None]
         else:
-            new = _reseed_empty(X, S_.reshape(k, A, n), means, sums_)
-        diff = (new - means).reshape(k, A, d)
+            new = _reseed_empty(X, XaT, means, sums_)
+        diff = np.subtract(new, means).reshape(k, A, d)
         shift = np.einsum("iad,iad->a", diff, diff)  # (A,) squared shift of each restart
         means = new
         keep = shift > limit
-        if not keep.all():
+        if not np.logical_and.reduce(keep):
             gone = ~keep
             m3 = means.reshape(k, A, d)
             out[active[gone]] = m3[:, gone].transpose(1, 0, 2)
@@ -331,20 +345,23 @@ def _lloyd(
     return out, n_iter
 
 
-def _reseed_empty(X: Array, S3: Array, old: Array, sums: Array) -> Array:
+def _reseed_empty(X: Array, XaT: Array, old: Array, sums: Array) -> Array:
     """Eq. 8's means, with each empty cluster's mean put on the point farthest from its mean.
 
-    ``S3`` (k, A, n) scores of the assignment, ``old`` (k*A, d) the means it used, ``sums``
-    (k*A, d+1) eq. 8's sums and counts (cluster-major). Points nearest to the other means are
-    not eligible, so that the new mean takes a point of its own.
+    ``old`` (k*A, d) the means of the assignment, ``sums`` (k*A, d+1) eq. 8's sums and counts
+    (cluster-major). Points nearest to the other means are not eligible, so that the new mean
+    takes a point of its own.
     """
-    k, A, _ = S3.shape
+    d = X.shape[1]
+    A = int(round(float(sums[:, d].sum()))) // X.shape[0]
+    k = old.shape[0] // A
     counts = sums[:, -1]
     with np.errstate(invalid="ignore", divide="ignore"):
         new = sums[:, :-1] / counts[:, None]
     for row in np.flatnonzero(counts == 0):
         i, b = divmod(int(row), A)
-        own = old[_labels_from_scores(S3[:, b]) * A + b]
+        mine = old[b::A]  # (k, d) the means restart b's assignment used
+        own = mine[_labels_from_scores(_augment_means(mine) @ XaT)]
         d2 = ((X - own) ** 2).sum(axis=1)
         for j in range(k):
             t = new[j * A + b]
