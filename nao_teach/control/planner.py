@@ -194,10 +194,31 @@ class VFHPlanner:
         k = int(np.floor((float(wrap_angle(target)) + np.pi) / (2 * np.pi / n))) % n
         return bool(h[k] > c.t_low)
 
-    def command(self, points_R, target: float) -> tuple[float, float, float]:
+    def assess(self, points_R) -> np.ndarray:
+        """Update the binary histogram (with hysteresis) from a scan; returns it (n,) bool."""
         c = self.config
-        h = polar_histogram(points_R, c)
-        self._blocked = binary_histogram(h, self._blocked, c)
+        self._blocked = binary_histogram(polar_histogram(points_R, c), self._blocked, c)
+        return self._blocked.copy()
+
+    def is_blocked(self, direction: float, half_width: float = 0.0) -> bool:
+        """Is any sector within ``±half_width`` [rad] of ``direction`` (R) blocked (as assessed)?"""
+        if self._blocked is None:
+            return False
+        n = self.config.n_sectors
+        centres = _sector_centres(n)
+        near = np.abs(wrap_angle(centres - direction)) <= half_width + np.pi / n
+        return bool(np.any(self._blocked & near))
+
+    def command(
+        self, points_R, target: float, *, assessed: bool = False
+    ) -> tuple[float, float, float]:
+        """Walk command ``(vx, vy, wz)`` toward the best free direction near ``target`` (R).
+
+        ``assessed=True`` reuses the histogram of the last :meth:`assess` of the same scan.
+        """
+        c = self.config
+        if not assessed or self._blocked is None:
+            self.assess(points_R)
         direction = choose_direction(self._blocked, target, self._previous, c)
         self.last_direction = direction
         if direction is None:

@@ -112,3 +112,15 @@ def test_vfh_obstacle_ahead_and_dead_end():
     ring = np.stack([0.25 * np.cos(ang), 0.25 * np.sin(ang)], axis=1)
     vx, _, wz = planner.command(ring, -0.5)
     assert vx == 0.0 and wz < 0
+
+
+def test_assess_and_is_blocked():
+    planner = VFHPlanner()
+    assert not planner.is_blocked(0.0)  # nothing assessed yet
+    blocked = planner.assess(np.array([[0.35, 0.0]]))
+    assert blocked.any()
+    assert planner.is_blocked(0.0) and planner.is_blocked(0.3, 0.1)
+    assert not planner.is_blocked(np.pi / 2) and not planner.is_blocked(-np.pi / 2, 0.1)
+    # command(assessed=True) uses that histogram: it steers off the blocked straight line.
+    _, _, wz = planner.command(np.array([[0.35, 0.0]]), 0.0, assessed=True)
+    assert wz != 0.0
