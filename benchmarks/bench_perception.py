@@ -50,71 +50,141 @@ def _scan_points() -> np.ndarray:
     return rows_to_scan(rows).points
 
 
+# scikit-learn timed in a child process with one thread for OpenMP and BLAS (its best case on
+# small data: no thread pool to start or spin). It prints the median wall and CPU time of one
+# call of all the fits, then the inertias, as JSON.
+_SKLEARN_ONE_THREAD = """
+import json, statistics, sys, time
+import numpy as np
+from sklearn.cluster import KMeans
+X = np.load(sys.argv[1])
+rep = int(sys.argv[2])
+def peer():
+    return [KMeans(k, n_init=10, random_state=0).fit(X) for k in range(2, 7)]
+peer()
+wall, cpu = [], []
+for _ in range(rep):
+    t0, c0 = time.perf_counter(), time.process_time()
+    peer()
+    cpu.append(time.process_time() - c0)
+    wall.append(time.perf_counter() - t0)
+print(json.dumps({"wall": statistics.median(wall), "cpu": statistics.median(cpu),
+                  "inertia": [m.inertia_ for m in peer()]}))
+"""
+
+
+def _median_cpu(fn, repeat: int) -> float:
+    """Median CPU time (``time.process_time``) of one call of ``fn`` [s] (after a warm-up)."""
+    fn()
+    times = []
+    for _ in range(repeat):
+        c0 = time.process_time()
+        fn()
+        times.append(time.process_time() - c0)
+    return statistics.median(times)
+
+
+def _sklearn_one_thread(X: np.ndarray, repeat: int) -> dict:
+    """scikit-learn's ``KMeans`` on ``X`` (k = 2…6, n_init = 10) in a one-thread child process."""
+    import json
+    import subprocess
+    import sys
+    import tempfile
+
+    env = dict(os.environ)
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        env[var] = "1"
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "scan.npy")
+        np.save(path, X)
+        out = subprocess.run(
+            [sys.executable, "-c", _SKLEARN_ONE_THREAD, path, str(repeat)],
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=300,
+            check=True,
+        )
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
 def bench_kmeans(quick: bool) -> list[Result]:
+    """k-means on one laser scan (k = 2…6, n_init = 10) beside scikit-learn's ``KMeans``.
+
+    Headline: scikit-learn with one thread (``OMP_NUM_THREADS=1`` in a child process), its best
+    case on 681 points. Both sides run in alternating blocks (peer, ours, peer, ours) and each
+    figure is the median of its blocks; CPU times (``time.process_time``) are in the note, as
+    they are less disturbed by other processes on a loaded machine. A second line compares with
+    scikit-learn's default thread pools, in this process.
+    """
     X = _scan_points()
     ks = range(2, 7)
+    name = f"k-means {X.shape[0]}-pt scan k=2..6 n_init=10"
 
     def ours():
         return [KMeans(k, n_init=10, random_state=0).fit(X) for k in ks]
 
-    out = [
-        Result(
-            name=f"k-means {X.shape[0]}-pt scan k=2..6 n_init=10",
-            value=float("nan"),
-            note="scikit-learn not installed",
-        )
-    ]
     try:
         from sklearn.cluster import KMeans as SKKMeans
     except ImportError:
-        out[0].value = median_time(ours, repeat=5 if quick else 21)
-        return out
+        return [
+            Result(
+                name=name,
+                value=median_time(ours, repeat=5 if quick else 21),
+                note="scikit-learn not installed",
+            )
+        ]
 
-    def peer():
-        return [SKKMeans(k, n_init=10, random_state=0).fit(X) for k in ks]
-
-    rep = 5 if quick else 9
-    # Blocks alternate (peer, ours, peer, ours): neither side always runs right after the other's
-    # thread pools were busy; each side's figure is the median of its blocks.
-    t_ours, t_peer = [], []
+    rep = 5 if quick else 15
+    wall_a, cpu_a, wall_b, cpu_b = [], [], [], []
+    ref = None
     for _ in range(2):
-        t_peer.append(median_time(peer, repeat=rep))
-        t_ours.append(median_time(ours, repeat=rep))
-    a, b = statistics.median(t_ours), statistics.median(t_peer)
+        ref = _sklearn_one_thread(X, rep)
+        wall_b.append(ref["wall"])
+        cpu_b.append(ref["cpu"])
+        wall_a.append(median_time(ours, repeat=rep))
+        cpu_a.append(_median_cpu(ours, repeat=rep))
+    a, b = statistics.median(wall_a), statistics.median(wall_b)
+    ca, cb = statistics.median(cpu_a), statistics.median(cpu_b)
     ia = np.array([m.inertia_ for m in ours()])
-    ib = np.array([m.inertia_ for m in peer()])
+    ib = np.array(ref["inertia"])
     rel = float(np.max(np.abs(ia - ib) / ib))
     ratio = b / a
     res = [
         Result(
-            name=f"k-means {X.shape[0]}-pt scan k=2..6 n_init=10",
+            name=name,
             value=a,
-            peer="sklearn.cluster.KMeans",
+            peer="sklearn KMeans, 1 thread",
             peer_value=b,
             ratio=ratio,
             goal=">= 10x faster",
             met=ratio >= 10,
-            note=f"max inertia diff vs sklearn {100 * rel:.2f} %; load avg "
-            f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs (threaded sklearn suffers most)",
+            note=f"CPU time {1e3 * ca:.2f} ms vs {1e3 * cb:.2f} ms = {cb / ca:.1f}x; "
+            f"max inertia diff vs sklearn {100 * rel:.3f} %; peer in a child process with "
+            f"OMP/OPENBLAS_NUM_THREADS=1; load avg {os.getloadavg()[0]:.1f} on "
+            f"{os.cpu_count()} CPUs",
         )
     ]
-    try:  # scikit-learn's best case on small data: one thread (no thread-pool start-up/spin)
-        from threadpoolctl import threadpool_limits
-    except ImportError:
-        return res
-    with threadpool_limits(1):
-        b1 = median_time(peer, repeat=rep)
-    a1 = median_time(ours, repeat=rep)
+
+    def peer():
+        return [SKKMeans(k, n_init=10, random_state=0).fit(X) for k in ks]
+
+    # scikit-learn as installed (default thread pools), in this process.
+    t_ours, t_peer = [], []
+    for _ in range(2):
+        t_peer.append(median_time(peer, repeat=rep))
+        t_ours.append(median_time(ours, repeat=rep))
+    a2, b2 = statistics.median(t_ours), statistics.median(t_peer)
     res.append(
         Result(
-            name=f"k-means {X.shape[0]}-pt scan k=2..6 n_init=10",
-            value=a1,
-            peer="sklearn KMeans, 1 thread",
-            peer_value=b1,
-            ratio=b1 / a1,
+            name=name,
+            value=a2,
+            peer="sklearn KMeans, default threads",
+            peer_value=b2,
+            ratio=b2 / a2,
             goal=">= 10x faster",
-            met=b1 / a1 >= 10,
-            note="peer under threadpool_limits(1)",
+            met=b2 / a2 >= 10,
+            note="peer in this process with its own thread pools (they spin, so noisier)",
         )
     )
     return res

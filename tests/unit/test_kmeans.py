@@ -155,3 +155,58 @@ def test_choose_k_finds_number_of_objects(n_objects):
     X = laser_like(rng, centres)
     assert choose_k(X, random_state=0) == n_objects
     assert choose_k(X, camera_count=2) == 2  # the camera's count wins
+
+
+def plain_lloyd(X, means, max_iter=100):
+    """Reference: eqs. 7 and 8 by the public one-step functions, until no label changes."""
+    labels = None
+    for it in range(1, max_iter + 1):
+        new_labels = assign_to_nearest_mean(X, means)
+        means, _ = update_means(X, new_labels, means.shape[0])
+        if labels is not None and np.array_equal(new_labels, labels):
+            return means, new_labels, it
+        labels = new_labels
+    return means, labels, max_iter
+
+
+@pytest.mark.parametrize("k", [2, 3, 5])
+def test_batched_lloyd_matches_plain_lloyd(k):
+    # The batch (one-hot products, the k = 2 linear test) must give the plain algorithm's rounds.
+    rng = np.random.default_rng(10 + k)
+    X = laser_like(rng, [(1.0, 0.3), (0.8, -0.4), (1.3, 0.0), (0.6, 0.1)])
+    init = X[rng.choice(X.shape[0], k, replace=False)]
+    km = KMeans(k, init=init, n_init=1, tol=0.0).fit(X)
+    means, labels, n_iter = plain_lloyd(X, init.copy())
+    np.testing.assert_allclose(km.cluster_centers_, means, rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(km.labels_, labels)
+    assert km.n_iter_ == n_iter
+
+
+@pytest.mark.parametrize(
+    "X, init, expected",
+    [
+        # (1, 0) is exactly halfway between the first two means: it joins the first (eq. 7).
+        ([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]], [[0.0, 0.0], [2.0, 0.0]], [[0.5, 0.0], [2.0, 0.0]]),
+        (
+            [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [5.0, 5.0]],
+            [[0.0, 0.0], [2.0, 0.0], [5.0, 5.0]],
+            [[0.5, 0.0], [2.0, 0.0], [5.0, 5.0]],
+        ),
+    ],
+)
+def test_tie_goes_to_lowest_index_in_the_batch(X, init, expected):
+    km = KMeans(len(init), init=np.array(init), n_init=1, max_iter=1).fit(np.array(X))
+    np.testing.assert_allclose(km.cluster_centers_, expected)
+
+
+def test_kmeans_plus_plus_seeds_are_distinct_points():
+    from nao_teach.perception.kmeans import kmeans_plus_plus
+
+    X = laser_like(np.random.default_rng(4), [(1.0, 0.3), (0.8, -0.4), (1.3, 0.0)])
+    seeds = kmeans_plus_plus(X, 5, 7, np.random.default_rng(0))
+    assert seeds.shape == (7, 5, 2)
+    for s in seeds:
+        # every seed is a point of X, and the 5 seeds of one restart are different points
+        idx = [int(np.flatnonzero(np.all(X == c, axis=1))[0]) for c in s]
+        assert len(set(idx)) == 5
+    np.testing.assert_array_equal(seeds, kmeans_plus_plus(X, 5, 7, np.random.default_rng(0)))
