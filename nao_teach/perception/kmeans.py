@@ -76,20 +76,36 @@ def squared_distances(X: ArrayLike, means: ArrayLike) -> Array:
 # over restarts or clusters).
 
 
-def _augment(X: Array) -> Array:
-    """``[X, 1]`` (n, d+1): the last column counts points in eq. 8's sums."""
-    Xa = np.empty((X.shape[0], X.shape[1] + 1))
-    Xa[:, :-1] = X
-    Xa[:, -1] = 1.0
-    return Xa
+def _prepare(X: Array) -> tuple[Array, Array, Array, Array]:
+    """The point arrays the products need, from X (n, d).
+
+    Returns
+    -------
+    XT : (d, n) the points, transposed
+    XaT : (d+1, n) ``[X, 1]ᵀ``; the row of ones counts points in eq. 8's sums
+    Xa : (n, d+1) ``[X, 1]``, C-contiguous (a transposed view would miss BLAS)
+    XaM : (n, d+1) ``[−2X, ‖X‖²]``, the points as k-means++ candidate means
+
+    Built in the transposed layout: numpy's loops over a short last axis (d = 2) cost several
+    times more than over n.
+    """
+    n, d = X.shape
+    XaT = np.empty((d + 1, n))
+    XT = XaT[:d]
+    XT[...] = X.T
+    XaT[d] = 1.0
+    XaMT = np.empty((d + 1, n))
+    np.multiply(XT, -2.0, out=XaMT[:d])
+    np.einsum("ij,ij->j", XT, XT, out=XaMT[d])
+    return XT, XaT, XaT.T.copy(), XaMT.T.copy()
 
 
 def _augment_means(M: Array, out: Array | None = None) -> Array:
-    """``[−2M, ‖M‖²]`` (r, d+1), so that ``_augment_means(M) @ _augment(X).T`` = ‖x − m‖² − ‖x‖²."""
+    """``[−2M, ‖M‖²]`` (r, d+1), so that ``_augment_means(M) @ [X, 1]ᵀ`` = ‖x − m‖² − ‖x‖²."""
     if out is None:
         out = np.empty((M.shape[0], M.shape[1] + 1))
     np.multiply(M, -2.0, out=out[:, :-1])
-    out[:, -1] = np.einsum("ij,ij->i", M, M)
+    np.einsum("ij,ij->i", M, M, out=out[:, -1])
     return out
 
 
@@ -130,7 +146,7 @@ def assign_to_nearest_mean(X: ArrayLike, means: ArrayLike) -> NDArray[np.intp]:
     m = np.atleast_2d(np.asarray(means, dtype=float))
     if X.shape[1] != m.shape[1]:
         raise ValueError(f"assign_to_nearest_mean: X has {X.shape[1]} dims, means {m.shape[1]}")
-    return _labels_from_scores(_augment_means(m) @ _augment(X).T)
+    return _labels_from_scores(_augment_means(m) @ _prepare(X)[1])
 
 
 def update_means(
@@ -194,8 +210,8 @@ def kmeans_plus_plus(
         ``n_clusters``.
     """
     X = np.asarray(X, dtype=float)
-    XaT = np.ascontiguousarray(_augment(X).T)
-    return _kmeans_plus_plus(X, XaT, _augment_means(X), int(n_clusters), int(n_init), rng, n_trials)
+    _, XaT, _, XaM = _prepare(X)
+    return _kmeans_plus_plus(X, XaT, XaM, int(n_clusters), int(n_init), rng, n_trials)
 
 
 def _kmeans_plus_plus(
@@ -219,7 +235,8 @@ def _kmeans_plus_plus(
     # Dm = D² − ‖x‖² (B, n): squared distance to the nearest chosen mean, in the expanded form the
     # matrix product gives; D2 (clipped at 0 against rounding) is what gets sampled.
     Dm = XaM[picks[:, 0]] @ XaT
-    D2 = np.add(Dm, x2)
+    x2B = np.broadcast_to(x2, (B, n)).copy()  # (B, n): a same-shape add is ~2× faster
+    D2 = np.add(Dm, x2B)
     np.maximum(D2, 0.0, out=D2)
     cum = np.empty(B * n + 1)  # [0, cumulative sums of all restarts' D2 rows]
     cum[0] = 0.0
@@ -238,8 +255,8 @@ def _kmeans_plus_plus(
         np.add(u, starts[:, None], out=u)
         # cum[j] ≤ u < cum[j+1] picks flat point j: never one with D2 = 0 (a chosen mean).
         cand = np.searchsorted(cum, u.ravel(), side="right")
-        np.subtract(cand, lo, out=cand)
-        np.clip(cand, 0, n - 1, out=cand)
+        np.subtract(cand, lo, out=cand)  # ≥ 0 as u ≥ its start; > n − 1 only by rounding
+        np.minimum(cand, n - 1, out=cand)
         np.matmul(XaM[cand], XaT, out=dc)  # (B*L, n) candidates' d² − ‖x‖²
         if L > 1:
             np.minimum(dc3, Dm[:, None, :], out=dc3)
@@ -250,7 +267,7 @@ def _kmeans_plus_plus(
         else:
             np.minimum(Dm, dc, out=Dm)
             picks[:, c] = cand
-        np.add(Dm, x2, out=D2)
+        np.add(Dm, x2B, out=D2)
         np.maximum(D2, 0.0, out=D2)
     return X[picks]
 
@@ -446,11 +463,11 @@ class KMeans:
             raise ValueError(f"KMeans: {what} has NaN/inf in rows {bad[:10].tolist()}")
         return X
 
-    def _initial_means(self, X: Array, XaT: Array, rng: np.random.Generator) -> Array:
+    def _initial_means(self, X: Array, XaT: Array, XaM: Array, rng: np.random.Generator) -> Array:
         k = int(self.n_clusters)
         if isinstance(self.init, str):
             if self.init == "k-means++":
-                return _kmeans_plus_plus(X, XaT, _augment_means(X), k, int(self.n_init), rng)
+                return _kmeans_plus_plus(X, XaT, XaM, k, int(self.n_init), rng)
             if self.init == "random":
                 uniq = np.unique(X, axis=0)
                 picks = [rng.choice(uniq.shape[0], k, replace=False) for _ in range(self.n_init)]
@@ -492,10 +509,9 @@ class KMeans:
                 )
         rng = np.random.default_rng(self.random_state)
         n, d = X.shape
-        Xa = _augment(X)
-        XaT = np.ascontiguousarray(Xa.T)
-        init = self._initial_means(X, XaT, rng)  # (B, k, d)
-        Xc = X - X.sum(axis=0) / n
+        XT, XaT, Xa, XaM = _prepare(X)
+        init = self._initial_means(X, XaT, XaM, rng)  # (B, k, d)
+        Xc = XT - (XT.sum(axis=1) / n)[:, None]
         scale = float(np.einsum("ij,ij->", Xc, Xc)) / X.size  # mean variance of the coordinates
         means, n_iter = _lloyd(X, Xa, XaT, init, int(self.max_iter), max(self.tol, 1e-15) * scale)
         # Rank the restarts by the inertia of their final means: one assignment step for all.
@@ -504,7 +520,7 @@ class KMeans:
         best = int(np.argmin(np.minimum.reduce(S, axis=1).sum(axis=1)))
         self.cluster_centers_ = means[best]
         self.labels_ = _labels_from_scores(S[best])
-        diff = X - self.cluster_centers_[self.labels_]
+        diff = XT - self.cluster_centers_.T[:, self.labels_]  # (d, n)
         self.inertia_ = float(np.einsum("ij,ij->", diff, diff))  # exact, not the expanded form
         self.n_iter_ = int(n_iter[best])
         self.n_features_in_ = d
