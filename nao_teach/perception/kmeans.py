@@ -69,11 +69,14 @@ def squared_distances(X: ArrayLike, means: ArrayLike) -> Array:
 # the mean, so eq. 7's nearest mean is the one with the least s, and the minimum over the k means
 # is k − 1 element-wise minima of (B*n,) rows (axis 0 of a (k, B*n) view). Eq. 8 needs no label
 # array: the one-hot membership (s equal to that minimum), as 0/1 floats, times [x, 1] gives
-# every cluster's coordinate sums and count in a second product. A Lloyd round for all restarts
-# is thus two BLAS calls, one reduction and one comparison into preallocated buffers, about a
-# dozen numpy calls whatever k and B: at n ≈ 700 the cost is per call more than per element
-# (numpy's argmin over a short axis alone costs more than the whole round, and so would a loop
-# over restarts or clusters).
+# every cluster's coordinate sums and count in a second product; the one-hot is written over the
+# scores, so one (k*B, n) buffer serves the whole round. With two means the test is one linear
+# function per point (s0 − s1 ≤ 0) and the second cluster's sums are the total minus the first's.
+# A Lloyd round for all restarts is thus two BLAS calls, one reduction and one comparison, about
+# a dozen numpy calls whatever k and B. At n ≈ 700 both the calls (~1 µs each) and the passes
+# over the k*B*n scores count, so neither a loop over restarts or clusters (more calls) nor
+# labels with argmin and bincount (numpy's argmin over a short axis alone costs more than the
+# whole round) pays.
 
 
 def _prepare(X: Array) -> tuple[Array, Array, Array, Array]:
