@@ -17,7 +17,7 @@ where the ``Device/Laser/Value`` rows are converted.  The robot works with or wi
 head: without it (``laser=False`` or no ALLaser service) ``laser_scan`` raises a clear error
 and landmarks come from the camera alone (:meth:`Robot.landmarks`).
 
-Safety (for the lab checklist, see docs/real_nao.md):
+Safety (for the lab checklist, see the README's section "Running on a real NAO"):
 
 * ``speed_cap``: a fraction of NAO's top walking speed, applied to every walk call (``move``
   is clamped, ``move_to`` passes a moveConfig); 0.5 by default on a real robot, 1.0 on the
