@@ -736,7 +736,9 @@ def run_mission(
     config : MissionConfig
     steps : MissionSteps (pluggable functions); default: the package's
     seed : recorded in the result (the session's own seed sets the simulation's randomness)
-    record_scans : keep every period's laser points in ``result.metrics["scans"]`` (memory)
+    record_scans : keep the laser points in R (N_i, 2) of every recorded instant in
+        ``result.metrics["scans"]``, a list as long as ``result.est_path`` (the scan the
+        estimate of that instant was updated with; for ``viz.animate_run(scans=...)``)
 
     Returns
     -------
@@ -782,6 +784,8 @@ def run_mission(
     calib = OdometryCalibration(cfg.calibration_prior_m if cfg.calibrate_odometry else None)
 
     times, est, covs, odo_w, truth, cmds = [], [], [], [], [], []
+    scans: list[Array] = []  # laser points in R, one per recorded instant (record_scans)
+    pts = np.zeros((0, 2))
     t0 = session.time() if hasattr(session, "time") else 0.0
     status, message = "timeout", ""
     ids_expected = set(cfg.landmark_ids or [lm.id for lm in scen.landmarks])
@@ -797,6 +801,8 @@ def run_mission(
         odo_w.append(compose(start, between(odo0, odo_prev)))
         if sim is not None:
             truth.append(np.asarray(sim.getTruePose(), dtype=float))
+        if record_scans:
+            scans.append(np.array(pts, dtype=float).reshape(-1, 2))
 
     for k in range(max_steps):
         # -- odometry → EKF predict (eq. 2)
@@ -933,6 +939,8 @@ def run_mission(
         min_clearance=min_clear,
     )
     result.metrics = mission_metrics(result)
+    if record_scans:
+        result.metrics["scans"] = scans
     return result
 
 

@@ -286,3 +286,20 @@ def test_wall_directions_and_the_heading_update():
     x0 = slam.x.copy()
     assert not slam.observe_wall(0.6, np.array([0.0]), 0.001)
     assert np.array_equal(slam.x, x0)
+
+
+def test_record_scans_gives_one_scan_per_recorded_pose():
+    scen = load_scenario("aisl_lab").without_obstacles()
+    session = SimSession(scen, seed=0)
+    try:
+        r = run_mission(
+            session, scenario=scen, config=MissionConfig(max_steps=30), record_scans=True
+        )
+    finally:
+        session.close()
+    scans = r.metrics["scans"]
+    assert len(scans) == len(r.est_path)
+    assert all(s.ndim == 2 and s.shape[1] == 2 for s in scans)
+    assert sum(len(s) for s in scans) > 100  # the walls are in view
+    # Laser points in R: the walls of the room are within the laser's 4 m.
+    assert max(float(np.hypot(*s.T).max()) for s in scans if len(s)) <= 4.0 + 1e-6
