@@ -7,6 +7,7 @@ import csv
 import inspect
 import json
 import shutil
+import sys
 import textwrap
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -16,17 +17,20 @@ import pytest
 from nao_teach import grading
 from nao_teach.pytest_plugin import load_impl_module
 
+# The wrong implementations are generated from the solutions (tests/exercises/mutants.py).
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "exercises"))
+import mutants  # noqa: E402
+
 pytestmark = pytest.mark.timeout(240)
 
 ROOT = Path(__file__).resolve().parents[2]
 SOLUTIONS = ROOT / "solutions"
 EXERCISES = ROOT / "exercises"
-WRONG = ROOT / "tests" / "exercises" / "wrong"
 MODULES = sorted(p.stem for p in SOLUTIONS.glob("ex*.py"))
 
-# Wrong implementations, grouped so that each student holds at most one file per exercise (each
-# exercise is graded on its own, so a group grades exactly like separate students); the hostile
-# students below hand in some of them too.
+# Wrong implementations (mutants of the solutions), grouped so that each student holds at most
+# one file per exercise (each exercise is graded on its own, so a group grades exactly like
+# separate students); the hostile students below hand in some of them too.
 GROUPS = {
     "wrong_a": ["ex01_no_wrap", "ex02_nan_empty", "ex03_no_wrap", "ex04_no_inverse",
                 "ex05_no_cross_cov", "ex06_ignores_eps", "ex07_ignores_security"],
@@ -111,11 +115,6 @@ INTACT = {"loop": "ex06_pi", "sleeper": "ex07_avoidance", "crashy": "ex06_pi",
 LIMITS = grading.Limits(cpu_s=60, wall_s=90, total_s=180, output_mb=4)
 
 
-def _case_module(case: str) -> str:
-    (f,) = (WRONG / case).glob("ex*.py")
-    return f.stem
-
-
 def _grade_gil_holder(folder: Path) -> dict:
     """A regular expression with catastrophic backtracking holds the GIL: no signal handler and
     no watchdog thread runs, only the grader's wall-clock limit (or the CPU limit) ends it."""
@@ -143,8 +142,7 @@ def class_results(tmp_path_factory, gil_holder) -> tuple[dict, Path]:
     for group, cases in GROUPS.items():
         (subs / group).mkdir(exist_ok=True)
         for case in cases:
-            for f in (WRONG / case).glob("ex*.py"):
-                shutil.copy(f, subs / group / f.name)
+            mutants.write_mutant(case, subs / group)
     for student, files in HOSTILE.items():
         (subs / student).mkdir(exist_ok=True)
         for name, text in files.items():
@@ -195,11 +193,31 @@ def test_stubs_score_zero_not_attempted(class_results) -> None:
 @pytest.mark.parametrize("case", sorted(c for cs in GROUPS.values() for c in cs))
 def test_wrong_implementation_loses_points(class_results, case: str) -> None:
     group = next(g for g, cs in GROUPS.items() if case in cs)
-    ex = _case_module(case)
+    ex = mutants.module_of(case)
     r = class_results[0][group]["exercises"][ex]
     assert 0 < r["max"] and r["score"] < r["max"], f"{case}: {r}"
     lost = [t for t in r["tests"] if t["score"] < t["max"]]
     assert all(t["status"] in ("failed", "error") and t["message"] for t in lost), lost
+
+
+def test_every_mutant_is_graded_and_changes_its_solution() -> None:
+    grouped = [c for cs in GROUPS.values() for c in cs]
+    assert sorted(grouped) == sorted(mutants.CASES), "each mutant case in exactly one group"
+    for case in mutants.CASES:
+        module = mutants.module_of(case)
+        text = mutants.mutate(case)
+        assert text != (SOLUTIONS / f"{module}.py").read_text(), case
+        compile(text, f"{case}/{module}.py", "exec")
+
+
+def test_mutant_of_a_changed_solution_fails_naming_the_case(tmp_path) -> None:
+    case = "ex04_no_inverse"
+    src = (SOLUTIONS / "ex04_kalman.py").read_text()
+    (tmp_path / "ex04_kalman.py").write_text(src.replace("np.linalg.inv(Z)", "np.linalg.pinv(Z)"))
+    with pytest.raises(AssertionError, match=r"mutant 'ex04_no_inverse'.*occurs 0 times"):
+        mutants.mutate(case, solutions=tmp_path)
+    with pytest.raises(KeyError, match="unknown mutant case"):
+        mutants.module_of("ex09_nothing")
 
 
 def test_hostile_submissions_are_contained(class_results) -> None:

@@ -1,0 +1,185 @@
+"""Wrong implementations for the grader's tests: each one a solution with one mistake put in.
+
+A mutant is ``solutions/exNN_topic.py`` with a snippet replaced, written to a scratch folder at
+test time (:func:`write_mutant`), so it never goes stale when a solution changes. The snippet
+must occur exactly once in the solution: when a solution is rewritten and the snippet is gone
+(or repeated), :func:`mutate` raises naming the case instead of silently testing a correct file.
+A case may list several rows (all applied, in order); ``tests/unit/test_grading.py`` grades them
+and checks that each loses points.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import NamedTuple
+
+SOLUTIONS = Path(__file__).resolve().parents[2] / "solutions"
+
+
+class Mutant(NamedTuple):
+    """One edit of a case: in ``solutions/{module}.py``, ``old`` (exactly once) becomes ``new``."""
+
+    case: str
+    module: str
+    old: str
+    new: str
+    why: str
+
+
+MUTANTS: tuple[Mutant, ...] = (
+    Mutant(
+        "ex01_jacobian_sign",
+        "ex01_motion",
+        "F_x = np.array([[1.0, 0.0, -s * dx - c * dy],",
+        "F_x = np.array([[1.0, 0.0, s * dx + c * dy],",
+        "F_x has a sign error in d x'/d theta",
+    ),
+    Mutant(
+        "ex01_no_wrap",
+        "ex01_motion",
+        "return float((a + np.pi) % (2.0 * np.pi) - np.pi)",
+        "return float(a)",
+        "wrap_angle does not wrap",
+    ),
+    Mutant(
+        "ex01_no_wrap",
+        "ex01_motion",
+        "wrap_angle(th + dth)])",
+        "th + dth])",
+        "compose forgets to wrap theta",
+    ),
+    Mutant(
+        "ex02_nan_empty",
+        "ex02_kmeans",
+        """        if len(members):
+            means[i] = members.mean(axis=0)
+        else:
+            means[i] = points[rng.integers(len(points))]
+""",
+        "        means[i] = members.sum(axis=0) / len(members)\n",
+        "an empty cluster's mean becomes NaN (0/0)",
+    ),
+    Mutant(
+        "ex03_no_wrap",
+        "ex03_landmarks",
+        "diff = np.abs((cam[:, None] - clu[None, :] + np.pi) % (2 * np.pi) - np.pi)",
+        "diff = np.abs(cam[:, None] - clu[None, :])",
+        "bearing differences are not wrapped",
+    ),
+    Mutant(
+        "ex04_no_inverse",
+        "ex04_kalman",
+        "K = P @ H.T @ np.linalg.inv(Z)",
+        "K = P @ H.T @ Z",
+        "K = P H^T Z, the paper's misprinted eq. 4",
+    ),
+    Mutant(
+        "ex05_no_bearing_wrap",
+        "ex05_ekf_slam",
+        "    y[1] = _wrap(y[1])\n",
+        "",
+        "update does not wrap the bearing innovation",
+    ),
+    Mutant(
+        "ex05_no_cross_cov",
+        "ex05_ekf_slam",
+        "    P[:3, 3:] = F_x @ P[:3, 3:]\n    P[3:, :3] = P[:3, 3:].T\n",
+        "",
+        "predict drops the pose-map cross-covariance",
+    ),
+    Mutant(
+        "ex05_no_inverse",
+        "ex05_ekf_slam",
+        "K = P @ H.T @ np.linalg.inv(Z)",
+        "K = P @ H.T @ Z",
+        "update uses K = P H^T Z (no inverse)",
+    ),
+    Mutant(
+        "ex05_observe_sign",
+        "ex05_ekf_slam",
+        "[d[1] / q, -d[0] / q, -1.0]",
+        "[d[1] / q, -d[0] / q, 1.0]",
+        "H has d phi / d theta = +1",
+    ),
+    Mutant(
+        "ex06_ignores_eps",
+        "ex06_pi",
+        """    if abs(e) > eps:
+        u = kp * (e + (T / Ti) * integral)
+    else:
+        u = u0
+""",
+        "    u = kp * (e + (T / Ti) * integral)\n",
+        "the PI branch runs even inside the threshold",
+    ),
+    Mutant(
+        "ex06_no_integral",
+        "ex06_pi",
+        "u = kp * (e + (T / Ti) * integral)",
+        "u = kp * e",
+        "P only: the sum is ignored",
+    ),
+    Mutant(
+        "ex07_ignores_security",
+        "ex07_avoidance",
+        "if min(sonar_left, sonar_right) < security:",
+        "if min(sonar_left, sonar_right) < 0.3:",
+        "a fixed 0.3 m instead of the security argument",
+    ),
+    Mutant(
+        "ex07_turns_towards",
+        "ex07_avoidance",
+        "return 0.0, TURN_RATE if sonar_right <= sonar_left else -TURN_RATE",
+        "return 0.0, -TURN_RATE if sonar_right <= sonar_left else TURN_RATE",
+        "turns towards the nearer side",
+    ),
+    Mutant(
+        "ex08_no_avoid",
+        "ex08_mission",
+        """    if min(sonar_left, sonar_right) < security:
+        vx, wz = steps.avoid(sonar_left, sonar_right, security)
+        return np.array([float(vx), 0.0, float(wz)]), integral, "avoid"
+""",
+        "",
+        "control_step never looks at the sonars",
+    ),
+)
+
+CASES: tuple[str, ...] = tuple(dict.fromkeys(m.case for m in MUTANTS))
+
+
+def module_of(case: str) -> str:
+    """The exercise module a case breaks, e.g. ``"ex05_no_inverse"`` → ``"ex05_ekf_slam"``."""
+    (module,) = {m.module for m in MUTANTS if m.case == case} or {None}
+    if module is None:
+        raise KeyError(f"unknown mutant case {case!r}; known: {', '.join(CASES)}")
+    return module
+
+
+def mutate(case: str, solutions: Path = SOLUTIONS) -> str:
+    """The text of ``case``'s wrong implementation: its solution with every edit applied.
+
+    Raises ``AssertionError`` naming the case when an ``old`` snippet does not occur exactly once
+    in the solution (it was rewritten: update the row in :data:`MUTANTS`).
+    """
+    module = module_of(case)
+    path = solutions / f"{module}.py"
+    text = path.read_text()
+    whys = []
+    for m in (m for m in MUTANTS if m.case == case):
+        n = text.count(m.old)
+        assert n == 1, (
+            f"mutant {case!r}: the snippet {m.old!r} occurs {n} times in {path} (expected once); "
+            "the solution changed, update its row in tests/exercises/mutants.py"
+        )
+        text = text.replace(m.old, m.new)
+        whys.append(m.why)
+    return f"# WRONG ON PURPOSE (tests/exercises/mutants.py, {case}): {'; '.join(whys)}.\n" + text
+
+
+def write_mutant(case: str, folder: Path, solutions: Path = SOLUTIONS) -> Path:
+    """Write ``case``'s wrong ``exNN_topic.py`` into ``folder`` (created) and return its path."""
+    folder.mkdir(parents=True, exist_ok=True)
+    out = folder / f"{module_of(case)}.py"
+    out.write_text(mutate(case, solutions))
+    return out
