@@ -25,7 +25,7 @@ from urllib.parse import urlsplit
 
 import numpy as np
 
-from nao_teach.naoqi.services import LASER_KEY, NAOqiError, SimSession
+from nao_teach.naoqi.services import LASER_KEY, NAOqiError, SimSession, to_plain
 
 __all__ = [
     "connect",
@@ -146,17 +146,6 @@ def connect(url: str = "sim://aisl_lab", timeout: float = 5.0, **kwargs: Any) ->
 # ---------------------------------------------------------------------------------- tcp session
 
 
-def _plain(v: Any) -> Any:
-    """numpy values -> plain Python (libqi cannot send numpy types)."""
-    if isinstance(v, np.ndarray):
-        return v.tolist()
-    if isinstance(v, np.generic):
-        return v.item()
-    if isinstance(v, (list, tuple)):
-        return [_plain(x) for x in v]
-    return v
-
-
 def _clean_error(msg: str) -> str:
     """libqi's remote error text without its Python traceback tail."""
     msg = str(msg)
@@ -203,7 +192,7 @@ class TcpService:
 
         def invoke(*args: Any, _timeout: float | None = None, _async: bool = False) -> Any:
             limit = _timeout or (sess.motion_timeout if blocking else sess.call_timeout)
-            args = tuple(_plain(a) for a in args)
+            args = tuple(to_plain(a) for a in args)
             if _async:  # qi's own idiom: the caller gets the qi.Future and owns the wait
                 return remote(*args, _async=True)
             try:

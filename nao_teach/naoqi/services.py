@@ -62,6 +62,7 @@ __all__ = [
     "LANDMARK_KEY",
     "MOVE_FAILED_KEY",
     "RESOLUTIONS",
+    "to_plain",
 ]
 
 LASER_KEY = "Device/Laser/Value"
@@ -154,14 +155,17 @@ def _args(call: str, args: Sequence[Any], *overloads: Sequence[tuple[str, str]])
     raise NAOqiError(f"{call}: takes {sigs}; got {len(args)} argument(s) {tuple(args)!r}")
 
 
-def _plain(v: Any) -> Any:
-    """numpy scalars/arrays -> Python floats/ints/lists (what libqi can send)."""
+def to_plain(v: Any) -> Any:
+    """numpy scalars/arrays -> Python floats/ints/lists (what libqi can send); tuples -> lists.
+
+    Used for the simulator's memory and events, and by the tcp client for call arguments.
+    """
     if isinstance(v, np.ndarray):
         return v.tolist()
     if isinstance(v, np.generic):
         return v.item()
     if isinstance(v, (list, tuple)):
-        return [_plain(x) for x in v]
+        return [to_plain(x) for x in v]
     return v
 
 
@@ -463,7 +467,7 @@ class SimBackend:
         """``LandmarkDetected``; refreshed at 5 Hz while ALLandMarkDetection is subscribed."""
         with self.lock:
             if self.landmark_subscribers and self._due("camera", self.rates.camera):
-                value = _plain(
+                value = to_plain(
                     self.sensors.landmark_detected_value(
                         self.world,
                         self.camera,
@@ -565,7 +569,7 @@ class ALMemory(_Service):
         if key in (LASER_KEY, SONAR_LEFT_KEY, SONAR_RIGHT_KEY, LANDMARK_KEY):
             raise NAOqiError(f"ALMemory.insertData: {key!r} is written by a device module")
         with self._b.lock:
-            self._b.memory[key] = _plain(value)
+            self._b.memory[key] = to_plain(value)
 
     def insertListData(self, *args: Any) -> None:  # noqa: N802
         """``insertListData([[key, value], ...])``."""
@@ -584,7 +588,7 @@ class ALMemory(_Service):
     def raiseEvent(self, *args: Any) -> None:  # noqa: N802
         """``raiseEvent(name, value)``: store the value and call the subscribers' callbacks."""
         key, value = _args(self._call("raiseEvent"), args, [("name", "str"), ("value", "any")])
-        self._b.raise_event(key, _plain(value))
+        self._b.raise_event(key, to_plain(value))
         self._b._dispatch()
 
     def declareEvent(self, *args: Any) -> None:  # noqa: N802

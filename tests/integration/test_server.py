@@ -16,7 +16,7 @@ import pytest
 
 import nao_teach
 from nao_teach.naoqi.client import ALProxy, NAOqiConnectionError, NAOqiTimeout
-from nao_teach.naoqi.services import NAOqiError
+from nao_teach.naoqi.services import SERVICE_NAMES, NAOqiError
 from nao_teach.robot import Robot
 
 pytestmark = pytest.mark.timeout(120)
@@ -30,18 +30,10 @@ US_R = "Device/SubDeviceList/US/Right/Sensor/Value"
 
 
 def test_services_are_registered(raw_client) -> None:
+    # Every service of the in-process session (their list is checked against DESIGN §4 in
+    # tests/unit/test_naoqi_services.py) is served over qi.
     names = {s["name"] for s in raw_client.services()}
-    assert {
-        "ALMotion",
-        "ALNavigation",
-        "ALLaser",
-        "ALSonar",
-        "ALMemory",
-        "ALLandMarkDetection",
-        "ALVideoDevice",
-        "ALRobotPosture",
-        "NaoTeachSim",
-    } <= names
+    assert len(SERVICE_NAMES) >= 9 and set(SERVICE_NAMES) <= names, sorted(names)
 
 
 def test_laser_rows_honour_detecting_length_and_opening_angle(raw_client) -> None:

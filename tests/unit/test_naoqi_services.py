@@ -13,11 +13,13 @@ from nao_teach.naoqi.services import (
     LANDMARK_KEY,
     LASER_KEY,
     MOVE_FAILED_KEY,
+    SERVICE_NAMES,
     SONAR_LEFT_KEY,
     SONAR_RIGHT_KEY,
     NAOqiError,
     SimBackend,
     SimSession,
+    to_plain,
 )
 from nao_teach.sim import sensors
 
@@ -64,11 +66,18 @@ def test_connect_sim_url_gives_a_session_with_all_services() -> None:
     ):
         assert name in s.services()
         assert s.service(name) is s.service(name)
+    assert set(SERVICE_NAMES) == set(s.services())  # what the tcp server registers
     with pytest.raises(NAOqiError, match=r"service\('ALTextToSpeech'\): no such service"):
         s.service("ALTextToSpeech")
     s.close()
     with pytest.raises(NAOqiError, match="closed"):
         s.service("ALMotion")
+
+
+def test_to_plain_turns_numpy_into_what_libqi_sends() -> None:
+    v = to_plain((np.float64(1.5), [np.int64(2), np.array([[1.0, 2.0]])], "a", None))
+    assert v == [1.5, [2, [[1.0, 2.0]]], "a", None] and _plain_types(v)
+    assert type(v[0]) is float and type(v[1][0]) is int
 
 
 def test_parse_url_forms_and_errors() -> None:
