@@ -480,17 +480,34 @@ def to_gradescope(result: dict) -> dict:
 def load_exercise_module(exercise: str | int, impl: str | os.PathLike[str] | None = None):
     """Import an implementation's exercise module by path (for notebooks: your functions).
 
-    ``load_exercise_module("ex02")`` → the module ``exercises/ex02_kmeans.py``; ``impl`` as in
-    :func:`run_exercise_tests` (None → ``$NAO_TEACH_IMPL``, else ``"exercises"``). Each call
-    imports the file afresh, so edits made since the last call are seen. Raises
-    ``nao_teach.pytest_plugin.ImplLoadError`` with a clear message when the file is missing
-    or does not import.
+    The one loader of the notebooks (:func:`nao_teach.viz.widgets.load_exercise` prints which
+    file it used) and of the graded tests (the ``load_exercise`` fixture), both through
+    :func:`nao_teach.pytest_plugin.load_impl_module`.
+
+    Parameters
+    ----------
+    exercise : ``"ex02_kmeans"`` (or ``"ex02"``, ``"02"``, ``2``: the folder's ``ex02_*.py``)
+    impl : ``"exercises"``, ``"solutions"`` or a folder; None → ``$NAO_TEACH_IMPL``, else
+        ``"exercises"`` (as in :func:`run_exercise_tests`)
+
+    Each call imports the file afresh, so edits made since the last call are seen.
+
+    Raises
+    ------
+    FileNotFoundError
+        The folder does not exist, or holds no such exercise file (naming both).
+    nao_teach.pytest_plugin.ImplLoadError
+        The file does not compile, raises or calls ``sys.exit`` while imported (naming the line).
     """
     from nao_teach.pytest_plugin import load_impl_module
 
-    impl = impl or os.environ.get("NAO_TEACH_IMPL") or "exercises"
-    key = _normalise_exercise(exercise, exercise_names())
-    return load_impl_module(resolve_impl(impl), key)
+    folder = resolve_impl(impl or os.environ.get("NAO_TEACH_IMPL") or "exercises")
+    try:
+        key = _normalise_exercise(exercise, sorted(p.stem for p in folder.glob("ex*.py")))
+    except GradingError:
+        s = str(exercise).strip()
+        raise FileNotFoundError(f"load_exercise: no {s}.py or {s}_*.py in {folder}") from None
+    return load_impl_module(folder, key)
 
 
 def run_exercise_tests(exercise: str | int, impl: str | os.PathLike[str] | None = None) -> dict:

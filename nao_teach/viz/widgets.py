@@ -14,9 +14,7 @@
 from __future__ import annotations
 
 import functools
-import importlib.util
 import os
-import sys
 from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType
@@ -62,15 +60,9 @@ def impl_name(impl: str | None = None) -> str:
     return impl or os.environ.get("NAO_TEACH_IMPL") or "exercises"
 
 
-def _impl_dir(impl: str) -> Path:
-    if impl in ("exercises", "solutions"):
-        return repo_root() / impl
-    p = Path(impl).expanduser()
-    return p if p.is_absolute() else (Path.cwd() / p).resolve()
-
-
 def load_exercise(module: str, impl: str | None = None, *, quiet: bool = False) -> ModuleType:
-    """Import ``module`` (``"ex01_motion"``, or just ``"ex01"``) from the chosen implementation.
+    """Import ``module`` (``"ex01_motion"``, or just ``"ex01"``) from the chosen implementation
+    and print which file is used (unless ``quiet``).
 
     Parameters
     ----------
@@ -79,26 +71,15 @@ def load_exercise(module: str, impl: str | None = None, *, quiet: bool = False) 
 
     Raises
     ------
-    FileNotFoundError naming the folder and the file looked for.
+    FileNotFoundError naming the folder and the file looked for; ``ImplLoadError`` naming the
+    line when the file does not import (see :func:`nao_teach.grading.load_exercise_module`).
     """
+    from nao_teach.grading import load_exercise_module  # the grader's loader, one for all
+
     name = impl_name(impl)
-    folder = _impl_dir(name)
-    if not folder.is_dir():
-        raise FileNotFoundError(f"load_exercise: implementation folder {folder} does not exist")
-    path = folder / f"{module}.py"
-    if not path.is_file():
-        matches = sorted(folder.glob(f"{module}_*.py"))
-        if not matches:
-            raise FileNotFoundError(f"load_exercise: no {module}.py or {module}_*.py in {folder}")
-        path = matches[0]
-    # The folder goes on sys.path so that an exercise may import a sibling exercise.
-    if str(folder) not in sys.path:
-        sys.path.insert(0, str(folder))
-    spec = importlib.util.spec_from_file_location(path.stem, path)
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[path.stem] = mod
-    spec.loader.exec_module(mod)
+    mod = load_exercise_module(module, name)
     if not quiet:
+        path = Path(mod.__file__)
         try:
             shown = path.relative_to(repo_root())
         except ValueError:
@@ -110,8 +91,10 @@ def load_exercise(module: str, impl: str | None = None, *, quiet: bool = False) 
 def not_attempted(fn: Callable, err: BaseException, *, fallback: bool) -> str:
     """The one friendly line for a function that still raises NotImplementedError."""
     name = getattr(fn, "__qualname__", repr(fn))
-    mod = getattr(fn, "__module__", "") or ""
-    where = f" in {mod}.py" if mod.startswith("ex") else ""
+    # The exercise file's name (its module has a unique name, see load_impl_module).
+    code = getattr(fn, "__code__", None)
+    file = Path(code.co_filename).name if code is not None else ""
+    where = f" in {file}" if file.startswith("ex") else ""
     msg = str(err).strip() or "not implemented yet"
     then = "showing the reference version for now." if fallback else "skipping this part for now."
     return f"✋ {name}{where} is not written yet ({msg}) — {then}"
@@ -145,9 +128,9 @@ def attempt(fn: Callable, fallback: Callable) -> Callable:
     return call
 
 
-def float_slider(value: float, lo: float, hi: float, step: float, description: str = ""):
-    """A FloatSlider that redraws when released (not on every pixel of a drag)."""
-    return ipywidgets.FloatSlider(
+def _slider(cls: type, value: float, lo: float, hi: float, step: float, description: str):
+    # Redraw when released, not on every pixel of a drag; the label is never cut short.
+    return cls(
         value=value,
         min=lo,
         max=hi,
@@ -156,19 +139,16 @@ def float_slider(value: float, lo: float, hi: float, step: float, description: s
         continuous_update=False,
         style={"description_width": "initial"},
     )
+
+
+def float_slider(value: float, lo: float, hi: float, step: float, description: str = ""):
+    """A FloatSlider that redraws when released (not on every pixel of a drag)."""
+    return _slider(ipywidgets.FloatSlider, value, lo, hi, step, description)
 
 
 def int_slider(value: int, lo: int, hi: int, step: int = 1, description: str = ""):
     """An IntSlider that redraws when released."""
-    return ipywidgets.IntSlider(
-        value=value,
-        min=lo,
-        max=hi,
-        step=step,
-        description=description,
-        continuous_update=False,
-        style={"description_width": "initial"},
-    )
+    return _slider(ipywidgets.IntSlider, value, lo, hi, step, description)
 
 
 def interactive_plot(

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from nao_teach import grading
-from nao_teach.pytest_plugin import load_impl_module
+from nao_teach.pytest_plugin import ImplLoadError, load_impl_module
 
 # The wrong implementations are generated from the solutions (tests/exercises/mutants.py).
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "exercises"))
@@ -342,6 +342,16 @@ def test_load_exercise_module_for_notebooks(monkeypatch) -> None:
     stub = grading.load_exercise_module("ex06_pi", impl="exercises")
     with pytest.raises(NotImplementedError, match="Exercise 06.1"):
         stub.pi_step(0.01, 0.5)
+
+
+def test_load_exercise_module_errors_name_the_file(tmp_path) -> None:
+    (tmp_path / "ex97_demo.py").write_text("x = 1\n\n\ny = 1 / 0\n")
+    with pytest.raises(ImplLoadError, match=r"ZeroDivisionError.*ex97_demo.py, line 4"):
+        grading.load_exercise_module("ex97", impl=tmp_path)
+    with pytest.raises(FileNotFoundError, match=r"no ex98.py or ex98_\*.py in .*"):
+        grading.load_exercise_module("ex98", impl=tmp_path)
+    with pytest.raises(FileNotFoundError, match="is not a folder"):
+        grading.load_exercise_module("ex01", impl=tmp_path / "nope")
 
 
 def test_grade_cli_writes_json_and_gradescope(tmp_path, capsys) -> None:
