@@ -135,27 +135,23 @@ def load_impl_module(folder: str | os.PathLike[str], name: str) -> ModuleType:
     sys.modules[modname] = mod  # dataclasses and pickling look modules up here
     try:
         spec.loader.exec_module(mod)
-    except SyntaxError as exc:
-        sys.modules.pop(modname, None)
-        raise ImplLoadError(
-            f"{path.name} does not compile: {exc.msg} (line {exc.lineno}: "
-            f"{(exc.text or '').strip()})"
-        ) from None
-    except SystemExit as exc:
-        sys.modules.pop(modname, None)
-        raise ImplLoadError(
-            f"{path.name} called sys.exit({exc.code!r}) while being imported; "
-            f"remove it ({_where(exc.__traceback__, folder)})"
-        ) from None
     except KeyboardInterrupt:
         raise
     except BaseException as exc:  # a student's module can raise anything at import
         sys.modules.pop(modname, None)
-        raise ImplLoadError(
-            f"importing {path.name} raised {type(exc).__name__}: {exc} "
-            f"({_where(exc.__traceback__, folder)})"
-        ) from None
+        raise ImplLoadError(_import_failure(exc, path, folder)) from None
     return mod
+
+
+def _import_failure(exc: BaseException, path: Path, folder: Path) -> str:
+    """What went wrong importing ``path``: a syntax error, ``sys.exit`` or any exception."""
+    name = path.name
+    if isinstance(exc, SyntaxError):
+        return f"{name} does not compile: {exc.msg} (line {exc.lineno}: {(exc.text or '').strip()})"
+    where = _where(exc.__traceback__, folder)
+    if isinstance(exc, SystemExit):
+        return f"{name} called sys.exit({exc.code!r}) while being imported; remove it ({where})"
+    return f"importing {name} raised {type(exc).__name__}: {exc} ({where})"
 
 
 def exercise_of(item: pytest.Item) -> str:

@@ -28,6 +28,18 @@ def as_array(value, shape: tuple[int, ...], what: str) -> np.ndarray:
     return arr
 
 
+def two_floats(value, what: str) -> tuple[float, float]:
+    """``value`` (a returned pair) as two floats, or an AssertionError ``"{what}, got {value!r}"``.
+
+    E.g. ``two_floats(ex.avoid(0.2, 1.0), "avoid should return (vx, vtheta)")``.
+    """
+    try:
+        a, b = value
+        return float(a), float(b)
+    except (TypeError, ValueError):
+        raise AssertionError(f"{what}, got {value!r}") from None
+
+
 def check_close(actual, expected, what: str, atol: float = 1e-6, rtol: float = 1e-6) -> None:
     """Assert ``actual`` ≈ ``expected`` with a message naming ``what`` and both values."""
     exp = np.asarray(expected, dtype=float)

@@ -4,17 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from gradelib import two_floats
 
 pytestmark = pytest.mark.timeout(20)
 
 
 def _step(ex, *args, **kw):
-    out = ex.pi_step(*args, **kw)
-    try:
-        u, s = out
-        return float(u), float(s)
-    except (TypeError, ValueError):
-        raise AssertionError(f"pi_step should return (u, integral), got {out!r}") from None
+    return two_floats(ex.pi_step(*args, **kw), "pi_step should return (u, integral)")
 
 
 @pytest.mark.points(2)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from gradelib import two_floats
 
 from nao_teach import geometry
 
@@ -11,12 +12,7 @@ pytestmark = pytest.mark.timeout(5)
 
 
 def _cmd(ex, *args, **kw):
-    out = ex.avoid(*args, **kw)
-    try:
-        vx, wz = out
-        return float(vx), float(wz)
-    except (TypeError, ValueError):
-        raise AssertionError(f"avoid should return (vx, vtheta), got {out!r}") from None
+    return two_floats(ex.avoid(*args, **kw), "avoid should return (vx, vtheta)")
 
 
 @pytest.mark.points(1)
