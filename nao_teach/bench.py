@@ -83,7 +83,8 @@ def main(argv: list[str] | None = None) -> int:
     bdir = _bench_dir()
     files = sorted(p for p in bdir.glob("bench_*.py") if args.k in p.stem)
     if not files:
-        print(f"nao-teach bench: no benchmarks found in {bdir}", file=sys.stderr)
+        where = f"matching -k {args.k!r} " if args.k else ""
+        print(f"nao-teach bench: no benchmarks {where}found in {bdir}", file=sys.stderr)
         return 1
     results: list[Result] = []
     for f in files:

@@ -56,10 +56,7 @@ def test_layer_imports(path: Path) -> None:
 def test_qi_is_imported_lazily() -> None:
     """`qi` appears only inside functions of server.py/client.py, never at module level."""
     for rel in ("naoqi/server.py", "naoqi/client.py"):
-        path = PKG / rel
-        if not path.exists():
-            pytest.skip(f"{rel} not written yet")
-        tree = ast.parse(path.read_text())
+        tree = ast.parse((PKG / rel).read_text())
         top = {
             a.name.split(".")[0]
             for node in tree.body
