@@ -15,6 +15,7 @@ measures it beside scikit-learn).
 
 from __future__ import annotations
 
+import numbers
 import warnings
 from collections.abc import Iterable
 
@@ -149,6 +150,14 @@ def assign_to_nearest_mean(X: ArrayLike, means: ArrayLike) -> NDArray[np.intp]:
     m = np.atleast_2d(np.asarray(means, dtype=float))
     if X.shape[1] != m.shape[1]:
         raise ValueError(f"assign_to_nearest_mean: X has {X.shape[1]} dims, means {m.shape[1]}")
+    # A NaN score compares false with everything, so NaN means or points would silently all go
+    # to mean 0: one finiteness check of each array (a hot path: no per-row work unless bad).
+    for what, arr in (("X", X), ("means", m)):
+        if not np.isfinite(arr).all():
+            bad = np.flatnonzero(~np.isfinite(arr).all(axis=1))
+            raise ValueError(
+                f"assign_to_nearest_mean: {what} has NaN/inf in rows {bad[:10].tolist()}"
+            )
     return _labels_from_scores(_augment_means(m) @ _prepare(X)[1])
 
 
@@ -449,8 +458,27 @@ class KMeans:
         self.max_iter = max_iter
         self.tol = tol
         self.random_state = random_state
+        self._check_params()
 
     # -- validation -------------------------------------------------------------------------
+    def _check_params(self) -> None:
+        """Reject a non-integer or < 1 ``n_clusters``/``n_init``/``max_iter`` and a bad ``tol``.
+
+        Checked at construction and again in :meth:`fit` (the attributes may be reassigned):
+        ``int(2.5)`` or ``int(True)`` would otherwise run silently with k = 2 or k = 1.
+        """
+        for name in ("n_clusters", "n_init", "max_iter"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, numbers.Integral):
+                raise TypeError(f"KMeans: {name} must be an integer >= 1, got {v!r}")
+            if v < 1:
+                raise ValueError(f"KMeans: {name} must be >= 1, got {v!r}")
+        tol = self.tol
+        if isinstance(tol, bool) or not isinstance(tol, numbers.Real):
+            raise TypeError(f"KMeans: tol must be a finite number >= 0, got {tol!r}")
+        if not (np.isfinite(tol) and tol >= 0):
+            raise ValueError(f"KMeans: tol must be finite and >= 0, got {tol!r}")
+
     @staticmethod
     def _check_X(X: ArrayLike, what: str = "X") -> Array:
         try:
@@ -492,16 +520,14 @@ class KMeans:
         Raises
         ------
         ValueError
-            If X is empty, has NaN/inf, or has fewer distinct points than ``n_clusters``.
+            If X is empty, has NaN/inf, or has fewer distinct points than ``n_clusters``; if
+            ``n_clusters``, ``n_init`` or ``max_iter`` is < 1 or ``tol`` is negative or not finite.
+        TypeError
+            If ``n_clusters``, ``n_init`` or ``max_iter`` is not an integer (bool included).
         """
+        self._check_params()
         X = self._check_X(X)
         k = int(self.n_clusters)
-        if k < 1:
-            raise ValueError(f"KMeans: n_clusters must be >= 1, got {self.n_clusters}")
-        if int(self.n_init) < 1 or int(self.max_iter) < 1:
-            raise ValueError(
-                f"KMeans: n_init and max_iter must be >= 1, got {self.n_init}, {self.max_iter}"
-            )
         if k > X.shape[0] or (k > 1 and not isinstance(self.init, str)):
             # (k-means++ finds out by itself, at no cost, when points run out: see there.)
             n_distinct = _n_distinct(X, at_least=k)

@@ -127,6 +127,54 @@ def test_bad_input(X, match):
         KMeans(1).fit(X)
 
 
+@pytest.mark.parametrize(
+    "kwargs, exc, match",
+    [
+        ({"n_clusters": 2.5}, TypeError, r"n_clusters must be an integer >= 1, got 2\.5"),
+        ({"n_clusters": True}, TypeError, r"n_clusters must be an integer >= 1, got True"),
+        ({"n_clusters": 0}, ValueError, r"n_clusters must be >= 1, got 0"),
+        ({"n_clusters": 2, "n_init": 1.0}, TypeError, r"n_init must be an integer"),
+        ({"n_clusters": 2, "n_init": 0}, ValueError, r"n_init must be >= 1, got 0"),
+        ({"n_clusters": 2, "max_iter": False}, TypeError, r"max_iter must be an integer"),
+        ({"n_clusters": 2, "max_iter": -3}, ValueError, r"max_iter must be >= 1, got -3"),
+        ({"n_clusters": 2, "tol": -1e-3}, ValueError, r"tol must be finite and >= 0"),
+        (
+            {"n_clusters": 2, "tol": float("nan")},
+            ValueError,
+            r"tol must be finite and >= 0, got nan",
+        ),
+        ({"n_clusters": 2, "tol": "0.1"}, TypeError, r"tol must be a finite number"),
+    ],
+)
+def test_bad_parameters(kwargs, exc, match):
+    with pytest.raises(exc, match=match):
+        KMeans(**kwargs)
+    # reassigning an attribute after construction is caught by fit as well
+    km = KMeans(2)
+    for name, value in kwargs.items():
+        setattr(km, name, value)
+    with pytest.raises(exc, match=match):
+        km.fit([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]])
+
+
+def test_numpy_integer_parameters_accepted():
+    km = KMeans(np.int64(2), n_init=np.int32(2), max_iter=np.int64(10), tol=np.float32(0.0))
+    km.fit([[0.0, 0.0], [0.1, 0.0], [3.0, 0.0]])
+    assert km.cluster_centers_.shape == (2, 2)
+
+
+@pytest.mark.parametrize("which", ["X", "means"])
+@pytest.mark.parametrize("bad", [np.nan, np.inf])
+def test_assign_rejects_non_finite(which, bad):
+    X = np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]])
+    means = np.array([[0.0, 0.0], [2.0, 0.0]])
+    (X if which == "X" else means)[1, 1] = bad
+    with pytest.raises(
+        ValueError, match=rf"assign_to_nearest_mean: {which} has NaN/inf in rows \[1\]"
+    ):
+        assign_to_nearest_mean(X, means)
+
+
 def test_single_point_single_cluster():
     km = KMeans(1, random_state=0).fit([[1.0, 2.0]])
     np.testing.assert_allclose(km.cluster_centers_, [[1.0, 2.0]])
