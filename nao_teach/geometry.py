@@ -25,6 +25,7 @@ __all__ = [
     "ray_hits_dirs",
     "ray_cast_dirs",
     "ray_cast_fan",
+    "RayFan",
 ]
 
 Array = NDArray[np.float64]
@@ -253,17 +254,6 @@ def ray_cast_dirs(
     return best, hit
 
 
-def _arcs(lo: Array, hi: Array, owner: NDArray[np.int64]) -> tuple[Array, Array, NDArray[np.int64]]:
-    """Angular intervals [lo, hi] that may run past ±π, split into pieces inside [-π, π]."""
-    two_pi = 2.0 * np.pi
-    past_hi = hi > np.pi
-    past_lo = lo < -np.pi
-    los = [np.maximum(lo, -np.pi), lo[past_lo] + two_pi, np.full(int(past_hi.sum()), -np.pi)]
-    his = [np.minimum(hi, np.pi), np.full(int(past_lo.sum()), np.pi), hi[past_hi] - two_pi]
-    owns = [owner, owner[past_lo], owner[past_hi]]
-    return np.concatenate(los), np.concatenate(his), np.concatenate(owns)
-
-
 def ray_cast_fan(
     angles: ArrayLike,
     dx: Array,
@@ -287,55 +277,124 @@ def ray_cast_fan(
     dx, dy : (n,) ``cos(angles)``, ``sin(angles)`` (precomputed by the caller)
     max_range, segments, circles : as :func:`ray_cast`, in the rays' frame (origin at 0)
     """
-    A = np.asarray(angles, dtype=float)
-    n = A.shape[0]
-    best = np.full(n, np.inf)
-    hit = np.full(n, -1, dtype=np.int64)
-    seg = np.zeros((0, 2, 2)) if segments is None else np.asarray(segments, float).reshape(-1, 2, 2)
-    cir = np.zeros((0, 3)) if circles is None else np.asarray(circles, float).reshape(-1, 3)
-    m, k = seg.shape[0], cir.shape[0]
-    if m + k == 0:
+    return RayFan(angles, dx, dy).cast(max_range, segments, circles)
+
+
+class RayFan:
+    """A fixed fan of rays from the origin, sorted by angle (a laser scan), ready to cast.
+
+    Holds what :func:`ray_cast_fan` would otherwise redo at every call: the directions, and the
+    angles repeated over three turns (``A - 2π, A, A + 2π``), so that the rays inside any arc —
+    even one crossing ±π — are one contiguous run found by two binary searches.
+
+    Parameters
+    ----------
+    angles : (n,) ray angles [rad], ascending, in [-π, π]
+    dx, dy : (n,) ``cos(angles)``, ``sin(angles)``, or None to compute them
+    """
+
+    def __init__(self, angles: ArrayLike, dx: Array | None = None, dy: Array | None = None):
+        A = np.array(angles, dtype=float).reshape(-1)
+        n = A.shape[0]
+        self.n = n
+        self.angles = A
+        self.dx = np.cos(A) if dx is None else np.asarray(dx, dtype=float)
+        self.dy = np.sin(A) if dy is None else np.asarray(dy, dtype=float)
+        two_pi = 2.0 * np.pi
+        self._ext = np.concatenate([A - two_pi, A, A + two_pi])
+        self._beam = np.tile(np.arange(n), 3)  # ray of each entry of _ext
+        self._rows = np.arange(n)
+        for a in (self.angles, self.dx, self.dy, self._ext, self._beam, self._rows):
+            a.flags.writeable = False
+
+    def cast(
+        self, max_range: float, segments: ArrayLike | None = None, circles: ArrayLike | None = None
+    ) -> tuple[Array, NDArray[np.int64]]:
+        """:func:`ray_cast_fan` of this fan: (ranges (n,), hit (n,)); see there."""
+        seg = np.zeros((0, 2, 2)) if segments is None else np.asarray(segments, float)
+        seg = seg.reshape(-1, 2, 2)
+        cir = np.zeros((0, 3)) if circles is None else np.asarray(circles, float).reshape(-1, 3)
+        pts = np.concatenate([seg[:, 0], seg[:, 1], cir[:, :2]])
+        return self.cast_points(max_range, pts, seg.shape[0], cir[:, 2])
+
+    def cast_points(
+        self, max_range: float, points: Array, m: int, radii: Array
+    ) -> tuple[Array, NDArray[np.int64]]:
+        """:meth:`cast` with the primitives given as one stack of points (fewer arrays to build).
+
+        Parameters
+        ----------
+        max_range : float [m]
+        points : (2m + k, 2) segment start points, then segment end points, then circle centres,
+            in the fan's frame [m]
+        m : number of segments
+        radii : (k,) circle radii [m]
+        """
+        n = self.n
+        k = radii.shape[0]
+        q = m + k
+        best = np.full(n, np.inf)
+        if q == 0:
+            return best, np.full(n, -1, dtype=np.int64)
+        px, py = points[:, 0], points[:, 1]
+        m2 = 2 * m
+        eps = 1e-9  # rays exactly through an end point or tangent count as hits
+        lo, hi = np.empty(q), np.empty(q)
+        # No np.errstate here (it costs as much as several array operations): the operands are
+        # kept valid instead, and a zero divisor (degenerate) is handled apart.
+        ang = np.arctan2(py, px)
+        if m:
+            # arc [lo, hi] of each segment; hi may exceed π (one contiguous run in _ext)
+            ap, aq = ang[:m], ang[m:m2]
+            lo_s, hi_s = np.minimum(ap, aq), np.maximum(ap, aq)
+            wrap = hi_s - lo_s > np.pi  # passes behind, across ±π: hi .. lo + 2π
+            np.subtract(np.where(wrap, hi_s, lo_s), eps, out=lo[:m])
+            np.add(np.where(wrap, lo_s + 2 * np.pi, hi_s), eps, out=hi[:m])
+        if k:
+            cx, cy = px[m2:], py[m2:]
+            dc = np.hypot(cx, cy)
+            # From inside a circle (r >= |c|) its arc is taken as a half turn: every t found
+            # there is <= 0 (|c|² − r² <= 0), so it is never hit, as ray_cast has it.
+            half = np.arcsin(np.minimum(radii / np.maximum(dc, 1e-300), 1.0))
+            ac = ang[m2:]
+            lo[m:] = ac - half - eps
+            hi[m:] = ac + half + eps
+        i0 = np.searchsorted(self._ext, lo, "left")
+        cnt = np.searchsorted(self._ext, hi, "right") - i0
+        cs = np.cumsum(cnt)
+        tot = int(cs[-1])
+        if tot == 0:
+            return best, np.full(n, -1, dtype=np.int64)
+        # (ray, primitive) pairs, grouped by primitive (segments first)
+        prim = np.repeat(np.arange(q), cnt)
+        beam = self._beam[np.arange(tot) + np.repeat(i0 - (cs - cnt), cnt)]
+        bx, by = self.dx[beam], self.dy[beam]
+        t = np.empty(tot)
+        ns = int(cs[m - 1]) if m else 0
+        if ns:
+            ax, ay = px[:m], py[:m]
+            ex, ey = px[m:m2] - ax, py[m:m2] - ay
+            num = ax * ey - ay * ex  # cross(a, e); t = cross(a, e) / cross(d, e)
+            ps = prim[:ns]
+            den = bx[:ns] * ey[ps] - by[:ns] * ex[ps]
+            if den.all():
+                np.divide(num[ps], den, out=t[:ns])
+            else:  # a ray along the segment's line (or a zero-length one): inf/nan, rejected
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    np.divide(num[ps], den, out=t[:ns])
+        if tot > ns:
+            pc = prim[ns:] - m
+            dcp = bx[ns:] * cx[pc] + by[ns:] * cy[pc]  # d·c
+            c2 = (dc * dc - radii**2)[pc]  # |c|² − r²
+            np.subtract(dcp, np.sqrt(np.maximum(dcp * dcp - c2, 0.0)), out=t[ns:])
+        t[~(t > 1e-9)] = np.inf  # nan (degenerate) or behind
+        # nearest per ray; where two primitives tie the lowest index wins, as in ray_cast
+        # (assignment with repeated indices keeps the last: hence the reversed order)
+        np.minimum.at(best, beam, t)
+        hit = np.full(n, -1, dtype=np.int64)
+        win = (t == best[beam]) & (t < np.inf)
+        hit[beam[win][::-1]] = prim[win][::-1]
+        far = ~(best <= max_range)
+        best[far] = np.inf
+        hit[far] = -1
         return best, hit
-    eps = 1e-9  # rays exactly through an end point or tangent count as hits
-    # Arc [lo, hi] subtended by each primitive (hi may exceed π; _arcs splits it).
-    ap = np.arctan2(seg[:, 0, 1], seg[:, 0, 0])
-    aq = np.arctan2(seg[:, 1, 1], seg[:, 1, 0])
-    lo_s, hi_s = np.minimum(ap, aq), np.maximum(ap, aq)
-    wrap = hi_s - lo_s > np.pi  # the segment passes behind, across ±π: arc hi .. lo + 2π
-    lo_s, hi_s = np.where(wrap, hi_s, lo_s), np.where(wrap, lo_s + 2 * np.pi, hi_s)
-    dc = np.hypot(cir[:, 0], cir[:, 1])
-    out = np.flatnonzero(dc > cir[:, 2])  # rays from inside a circle never hit it
-    half = np.arcsin(cir[out, 2] / dc[out])
-    ac = np.arctan2(cir[out, 1], cir[out, 0])
-    lo, hi, own = _arcs(
-        np.concatenate([lo_s, ac - half]) - eps,
-        np.concatenate([hi_s, ac + half]) + eps,
-        np.concatenate([np.arange(m), out + m]),
-    )
-    i0 = np.searchsorted(A, lo, "left")
-    cnt = np.maximum(np.searchsorted(A, hi, "right") - i0, 0)
-    tot = int(cnt.sum())
-    if tot == 0:
-        return best, hit
-    # (ray, primitive) pairs: rays i0 .. i0 + cnt - 1 of each arc
-    prim = np.repeat(own, cnt)
-    beam = np.arange(tot) - np.repeat(np.cumsum(cnt) - cnt - i0, cnt)
-    bx, by = dx[beam], dy[beam]
-    # Per-primitive coefficients: segments (ax, ay, ex, ey), circles (cx, cy, |c|² − r², 0).
-    coef = np.zeros((m + k, 4))
-    coef[:m, 0:2] = seg[:, 0]
-    coef[:m, 2:4] = seg[:, 1] - seg[:, 0]
-    coef[m:, 0:2] = cir[:, :2]
-    coef[m:, 2] = dc * dc - cir[:, 2] ** 2
-    g0, g1, g2, g3 = coef[prim].T
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ts = (g0 * g3 - g1 * g2) / (bx * g3 - by * g2)
-        dcp = bx * g0 + by * g1
-        tc = dcp - np.sqrt(np.maximum(dcp * dcp - g2, 0.0))
-    t = np.where(prim < m, ts, tc)
-    t[~(t > 1e-9)] = np.inf  # nan (degenerate) or behind
-    np.minimum.at(best, beam, t)
-    best[~(best <= max_range)] = np.inf
-    win = (t == best[beam]) & (t < np.inf)
-    hit[beam[win]] = prim[win]
-    return best, hit

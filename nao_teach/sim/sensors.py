@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from nao_teach.geometry import ray_cast_fan, ray_hits
+from nao_teach.geometry import RayFan, ray_hits
 
 from .world import World
 
@@ -71,6 +71,8 @@ _LASER_ANGLES = (np.arange(STEP_FIRST, STEP_LAST + 1) - STEP_CENTER) * (2 * np.p
 _LASER_ANGLES.flags.writeable = False
 _LASER_DX, _LASER_DY = np.cos(_LASER_ANGLES), np.sin(_LASER_ANGLES)
 _URG_MAX = DETECTING_LENGTH_MAX_MM / 1000.0
+#: the 682 beams as a ready-to-cast fan (read-only arrays)
+_LASER_FAN = RayFan(_LASER_ANGLES, _LASER_DX, _LASER_DY)
 
 
 def laser_angles() -> Array:
@@ -135,8 +137,8 @@ class LaserConfig:
 def _true_scan(world: World) -> tuple[Array, NDArray[np.int64]]:
     """Noise-free (ranges (682,), hit index (682,)) of the current instant, cached per instant.
 
-    The world is turned into R (a few primitives) rather than turning the 682 beams into W, so
-    the beam directions are constants.
+    The world is turned into R (a few points: ``Geometry.points``, one product) rather than
+    turning the 682 beams into W, so the beams (:data:`_LASER_FAN`) are constants.
     """
 
     def compute() -> tuple[Array, NDArray[np.int64]]:
@@ -144,10 +146,8 @@ def _true_scan(world: World) -> tuple[Array, NDArray[np.int64]]:
         g = world.geometry()
         c, s = math.cos(X[2]), math.sin(X[2])
         Rt = np.array([[c, -s], [s, c]])  # p_R = (p_W - t) @ Rt
-        segs = (g.segments - X[:2]) @ Rt
-        circ = g.circles.copy()
-        circ[:, :2] = (circ[:, :2] - X[:2]) @ Rt
-        return ray_cast_fan(_LASER_ANGLES, _LASER_DX, _LASER_DY, _URG_MAX, segs, circ)
+        pts = (g.points - X[:2]) @ Rt
+        return _LASER_FAN.cast_points(_URG_MAX, pts, g.segments.shape[0], g.radii)
 
     return world.memo("laser", compute)
 
@@ -164,20 +164,20 @@ def laser_ranges(
     r = _true_scan(world)[0]
     if rng is None:
         return r.copy()
-    noisy = _add_noise(r, rng, cfg)
-    noisy[np.isnan(noisy)] = np.inf  # inf + (-inf) noise where nothing is hit
-    return noisy
+    return _add_noise(r, rng, cfg)
 
 
 def _add_noise(r: Array, rng: np.random.Generator, cfg: LaserConfig) -> Array:
     """URG noise on ranges (682,): σ = sigma_near below 1 m, sigma_far_frac · r beyond.
 
-    Always draws 682 normals (so a seed fixes the sequence); misses may come out nan.
+    Always draws 682 normals (so a seed fixes the sequence); misses (``inf``) stay ``inf``.
     """
     noise = rng.standard_normal(N_BEAMS)
-    with np.errstate(invalid="ignore"):
-        sigma = np.where(r < 1.0, cfg.sigma_near, cfg.sigma_far_frac * r)
-        return np.maximum(r + sigma * noise, 0.0)
+    # a miss gets a huge finite sigma (not inf: inf · noise < 0 would give inf - inf = nan)
+    sigma = np.where(r < 1.0, cfg.sigma_near, cfg.sigma_far_frac * np.minimum(r, 1e300))
+    sigma *= noise
+    sigma += r
+    return np.maximum(sigma, 0.0, out=sigma)
 
 
 @lru_cache(maxsize=64)
@@ -224,10 +224,9 @@ def laser_rows(
     r = _true_scan(world)[0]
     if rng is not None:
         r = _add_noise(r, rng, cfg)
-    with np.errstate(invalid="ignore"):  # nan/inf (no hit) fail every comparison
-        mm = np.rint(r * 1000.0)
-        ok = _angle_mask(cfg.min_angle, cfg.max_angle) & (mm >= cfg.min_length_mm)
-        ok &= mm <= cfg.max_length_mm
+    mm = np.rint(r * 1000.0)  # inf (no hit) fails the length test
+    ok = _angle_mask(cfg.min_angle, cfg.max_angle) & (mm >= cfg.min_length_mm)
+    ok &= mm <= cfg.max_length_mm
     L = mm[ok]
     a = _LASER_ANGLES[ok]
     x = np.rint(L * _LASER_DX[ok]).astype(np.int64)
@@ -250,6 +249,13 @@ SONAR_X = 0.05
 SONAR_SIGMA = 0.01
 _SONAR_LEFT = np.flatnonzero(np.abs(_LASER_ANGLES - SONAR_AIM) <= SONAR_CONE / 2)
 _SONAR_RIGHT = np.flatnonzero(np.abs(_LASER_ANGLES + SONAR_AIM) <= SONAR_CONE / 2)
+# both cones' beams (left then right) and their constant terms, for one pass per instant
+_SONAR_BEAMS = np.concatenate([_SONAR_LEFT, _SONAR_RIGHT])
+_SONAR_SPLIT = _SONAR_LEFT.size
+_SONAR_CX = SONAR_X * _LASER_DX[_SONAR_BEAMS]
+_SONAR_CY2 = (SONAR_X * _LASER_DY[_SONAR_BEAMS]) ** 2
+for _a in (_SONAR_BEAMS, _SONAR_CX, _SONAR_CY2):
+    _a.flags.writeable = False
 
 
 def sonar(world: World, rng: np.random.Generator | None = None) -> tuple[float, float]:
@@ -264,13 +270,15 @@ def sonar(world: World, rng: np.random.Generator | None = None) -> tuple[float, 
     is added to in-range echoes.
     """
     r = _true_scan(world)[0]
+    # distance² from the transducer at (SONAR_X, 0) to each hit point r (cos a, sin a) of both
+    # cones at once (written so that a miss, r = inf, stays inf instead of inf - inf = nan)
+    d2 = r[_SONAR_BEAMS]
+    d2 -= _SONAR_CX
+    d2 *= d2
+    d2 += _SONAR_CY2
     out = []
-    for cone in (_SONAR_LEFT, _SONAR_RIGHT):
-        rc = r[cone]
-        # distance from the transducer at (SONAR_X, 0) to each hit point r (cos a, sin a)
-        # (written so that a miss, r = inf, stays inf instead of inf - inf = nan)
-        d2 = (rc - SONAR_X * _LASER_DX[cone]) ** 2 + (SONAR_X * _LASER_DY[cone]) ** 2
-        d = math.sqrt(float(np.min(d2)))
+    for near2 in (d2[:_SONAR_SPLIT].min(), d2[_SONAR_SPLIT:].min()):
+        d = math.sqrt(float(near2))
         if not d <= SONAR_MAX:
             out.append(SONAR_MAX)
             continue

@@ -28,6 +28,7 @@ import json
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -518,6 +519,41 @@ class Geometry:
         """Owners indexed as :func:`nao_teach.geometry.ray_cast`'s ``hit`` (segments first)."""
         return self.seg_owner + self.circ_owner
 
+    # Derived arrays, computed once per Geometry (the static one lives as long as the world;
+    # with movable obstacles a new one is built only when one of them moved). Read-only.
+
+    @cached_property
+    def points(self) -> Array:
+        """(2m + k, 2) segment start points, segment end points, circle centres [m, W].
+
+        The layout of :meth:`nao_teach.geometry.RayFan.cast_points` (one transform per cast).
+        """
+        s = self.segments.reshape(-1, 2, 2)
+        out = np.concatenate([s[:, 0], s[:, 1], self.circles[:, :2].reshape(-1, 2)])
+        out.flags.writeable = False
+        return out
+
+    @cached_property
+    def radii(self) -> Array:
+        """(k,) circle radii [m] (a contiguous copy of ``circles[:, 2]``)."""
+        out = np.ascontiguousarray(self.circles[:, 2])
+        out.flags.writeable = False
+        return out
+
+    @cached_property
+    def landmark_ids(self) -> NDArray[np.int64]:
+        """(m + k,) landmark id of each primitive (indexed as ``owners``), -1 for the rest."""
+        out = np.array([i if kind == "landmark" else -1 for kind, i in self.owners], np.int64)
+        out.flags.writeable = False
+        return out
+
+    @cached_property
+    def heights(self) -> Array:
+        """(m + k,) height of each primitive [m] (``seg_height`` then ``circ_height``)."""
+        out = np.concatenate([self.seg_height, self.circ_height])
+        out.flags.writeable = False
+        return out
+
 
 def _box_edges(corners: Array) -> Array:
     return np.stack([corners, np.roll(corners, -1, axis=0)], axis=1)  # (4, 2, 2)
@@ -643,6 +679,8 @@ class World:
             for i, (ob, body) in enumerate(zip(sc.obstacles, self._obstacle_bodies, strict=True))
             if body is not None
         ]
+        self._geometry_key: tuple | None = None
+        self._geometry = self._static_geometry
 
     # ------------------------------------------------------------------ construction helpers
 
@@ -808,7 +846,16 @@ class World:
         """
         if not self._movable:
             return self._static_geometry
-        return self.memo("geometry", self._build_geometry)
+        return self.memo("geometry", self._current_geometry)
+
+    def _current_geometry(self) -> Geometry:
+        # Movable obstacles are usually at rest: rebuild only when one of them moved, so the
+        # Geometry (and its derived arrays) is shared across instants.
+        key = tuple((*b.position, b.angle) for _, _, b in self._movable)
+        if key != self._geometry_key:
+            self._geometry_key = key
+            self._geometry = self._build_geometry()
+        return self._geometry
 
     def _build_geometry(self) -> Geometry:
         g = self._static_geometry
