@@ -45,6 +45,7 @@ from nao_teach.control.pi import PathFollower, PathFollowerConfig, path_errors
 from nao_teach.control.planner import VFHConfig, VFHPlanner
 from nao_teach.estimation import ekf_slam
 from nao_teach.geometry import between, compose, from_range_bearing, wrap_angle
+from nao_teach.perception.objects import ObjectConfig
 
 __all__ = [
     "MissionConfig",
@@ -101,11 +102,15 @@ class MissionConfig:
         ±120°. Paper Table 3's 20–1500 mm over ±90° (:data:`PAPER_LASER`) also runs, but in
         aisl_lab the second landmark is then first ranged only after the pose has drifted,
         and the map inherits that drift
-    sigma_range, sigma_bearing : laser landmark measurement noise (R) [m], [rad]
-    shape_spread_gain : weight of the scatter of the per-beam centre ranges in R's range
-        variance (a box taken for a circle gets a looser R); 0 (default) switches it off
+    objects : perception's object settings; its noise floor (the URG-04LX's ±10 mm / 1 %
+        and one beam step) plus the points' scatter make a landmark's R
+    max_object_size : laser segments longer than this [m] are walls, not objects
+    camera_bearing_sigma : bearing noise of camera-only measurements [rad]
     camera_range_frac : camera-only range noise as a fraction of the range (no laser head)
-    odo_* : odometry noise model (Q), see :func:`odometry_noise`
+    odo_* : odometry noise model (Q), see :func:`odometry_noise`; the defaults are the
+        simulator's walking errors (``WalkErrorModel``): stride scale 5 % (sideways creep
+        4 %/m, odometry 1 %), turn scale 5 %, heading drift 0.12 rad/m, slip 0.008 m/√s and
+        0.01 rad/√s times √(0.1 s)
     pose_sigma0 : initial pose standard deviations [m, m, rad]
     gate_prob : χ² gate of landmark updates (2 dof)
     confirm_sightings : camera + laser sightings (mutually within ``confirm_distance``) before
@@ -137,15 +142,15 @@ class MissionConfig:
     landmark_ids: tuple[int, ...] | None = None
     laser_range_mm: tuple[int, int] = (20, 4000)
     laser_angle: tuple[float, float] = (-2.09, 2.09)
-    sigma_range: float = 0.006
-    sigma_bearing: float = 0.004
-    shape_spread_gain: float = 0.0
+    objects: ObjectConfig = ObjectConfig()
+    max_object_size: float = 0.6
+    camera_bearing_sigma: float = 0.01
     camera_range_frac: float = 0.05
-    odo_frac_xy: float = 0.10
-    odo_frac_theta: float = 0.10
-    odo_theta_per_m: float = 0.15
-    odo_xy_per_step: float = 0.003
-    odo_theta_per_step: float = 0.002
+    odo_frac_xy: float = 0.05
+    odo_frac_theta: float = 0.05
+    odo_theta_per_m: float = 0.12
+    odo_xy_per_step: float = 0.0025
+    odo_theta_per_step: float = 0.0032
     pose_sigma0: tuple[float, float, float] = (1e-3, 1e-3, 1e-3)
     gate_prob: float = 0.999
     confirm_sightings: int = 2
@@ -307,55 +312,45 @@ def reference_path(scenario) -> Array:
 
 
 def odometry_noise(delta_R, config: MissionConfig) -> Array:
-    """Process noise Q (3, 3) of one odometry increment ``delta_R = [dx, dy, dθ]`` in R.
+    """Process noise Q (3, 3) of one odometry increment ``delta_R = [dx, dy, dθ]`` in R (eq. 2).
 
-    A NAO's walk errs systematically (heading drift per metre, stride scale, lateral creep),
-    which an EKF can only treat as white noise; the per-step standard deviations are inflated
-    accordingly: ``σ_xy = frac_xy·|d| + xy_per_step``, ``σ_θ = frac_θ·|dθ| + θ_per_m·|d| +
-    θ_per_step``, with ``|d|`` the distance walked this step.
+    The error sources of a NAO's walk (those of ``nao_teach.sim.nao.WalkErrorModel``), each
+    independent, so their variances add: per metre walked ``d``, the stride-scale and sideways
+    creep errors (``odo_frac_xy``) and the heading drift (``odo_theta_per_m``); per radian
+    turned, the turn-rate error (``odo_frac_theta``); and, per control period while walking,
+    the random slip of the feet (``odo_xy_per_step``, ``odo_theta_per_step``: a slip density
+    times √T)::
+
+        σ_xy² = (frac_xy · d)² + xy_per_step²
+        σ_θ²  = (frac_θ · dθ)² + (θ_per_m · d)² + θ_per_step²
+
+    The systematic parts are constant for one robot, which an EKF can only treat as white
+    noise per increment; the online calibration (:class:`OdometryCalibration`) removes most
+    of them. Standing still, Q is zero (the feet do not slip).
     """
     d = float(np.hypot(delta_R[0], delta_R[1]))
+    dth = abs(float(delta_R[2]))
     c = config
-    s_xy = c.odo_frac_xy * d + c.odo_xy_per_step * (d > 1e-6 or abs(delta_R[2]) > 1e-6)
-    s_th = (
-        c.odo_frac_theta * abs(float(delta_R[2]))
-        + c.odo_theta_per_m * d
-        + c.odo_theta_per_step * (d > 1e-6 or abs(delta_R[2]) > 1e-6)
+    moving = d > 1e-6 or dth > 1e-6
+    var_xy = (c.odo_frac_xy * d) ** 2 + (c.odo_xy_per_step**2 if moving else 0.0)
+    var_th = (
+        (c.odo_frac_theta * dth) ** 2
+        + (c.odo_theta_per_m * d) ** 2
+        + (c.odo_theta_per_step**2 if moving else 0.0)
     )
-    return np.diag([s_xy**2, s_xy**2, s_th**2]) + 1e-12 * np.eye(3)
+    return np.diag([var_xy, var_xy, var_th]) + 1e-12 * np.eye(3)
 
 
-def _segments(points: Array, ranges: Array, angles: Array) -> list[np.ndarray]:
-    """Cut a scan into objects at range jumps (uses perception.scan when it is installed)."""
-    try:
-        from nao_teach.perception.scan import Scan, segment
-    except ImportError:  # pragma: no cover - perception not installed
-        Scan = None
-    if Scan is not None:
-        order = np.argsort(angles)
-        sc = Scan(points[order], ranges[order], angles[order])
-        return [order[idx] for idx in segment(sc)]
-    order = np.argsort(angles)
-    p = points[order]
-    jumps = np.flatnonzero(np.hypot(*np.diff(p, axis=0).T) > 0.05) + 1
-    return [order[s] for s in np.split(np.arange(len(p)), jumps) if len(s) >= 3]
+def _detections(marks) -> list:
+    """Camera marks (:meth:`nao_teach.robot.Robot.landmarks`) → perception ``Detection``s."""
+    from nao_teach.perception.vision import Detection
 
-
-def _kmeans_objects(points: Array, segs: list[np.ndarray]) -> list[np.ndarray]:
-    """Paper eqs. 7–8: k-means on the object points, k = number of candidate objects, seeded
-    at the segments' centroids (the segmentation tells k; k-means settles the membership)."""
-    if len(segs) <= 1:
-        return segs
-    idx = np.concatenate(segs)
-    X = points[idx]
-    init = np.array([points[s].mean(axis=0) for s in segs])
-    try:
-        from nao_teach.perception.kmeans import KMeans
-
-        labels = KMeans(len(segs), init=init, n_init=1, max_iter=20).fit(X).labels_
-    except Exception:  # noqa: BLE001 - fall back to the segmentation when k-means is unhappy
-        return segs
-    return [idx[labels == k] for k in range(len(segs)) if np.sum(labels == k) >= 3]
+    out = []
+    for m in marks:
+        rng = getattr(m, "range", None)
+        rng = float(rng) if rng is not None and np.isfinite(rng) and rng > 0 else None
+        out.append(Detection(int(m.id), float(m.bearing), float(getattr(m, "size_x", 0.0)), rng))
+    return out
 
 
 def perceive(
@@ -363,82 +358,75 @@ def perceive(
 ):
     """Camera + laser → landmark measurements and obstacles (the decision of paper Fig. 7).
 
+    A thin adapter over :mod:`nao_teach.perception` (the course's own steps, exercises 02–03):
+    the points become a :class:`~nao_teach.perception.scan.Scan`, which
+    :func:`~nao_teach.perception.fusion.scan_objects` cuts at breakpoints and groups by k-means
+    (eqs. 7–8, k from the camera's count per segment) into objects with their centre and
+    covariance (:func:`~nao_teach.perception.objects.object_from_points`), and
+    :func:`~nao_teach.perception.fusion.fuse` matches to the camera marks by bearing; a matched
+    object's centre is refitted with the mark's known radius (no arc-centroid bias).
+
     Parameters
     ----------
     points_R : (N, 2) laser points in R [m] (after ALLaser's filters)
     marks : camera marks of this period (objects with ``id``, ``bearing`` [rad], ``range`` [m],
         ``size_x`` [rad]), e.g. :meth:`nao_teach.robot.Robot.landmarks`; may be empty
     mark_size : ``mark_size(id) -> diameter`` [m]
-    config : MissionConfig (noise levels)
+    config : MissionConfig (``objects``: the noise floor of R; ``camera_range_frac``)
 
     Returns
     -------
     Perception
-        Laser objects are cut at range jumps and grouped by k-means (eqs. 7–8); each object's
-        centre range comes from its points and its radius by the law of cosines (the centroid
-        of a visible arc lies in front of a round object's centre; :func:`_centre_range`). A
-        camera mark matched to an object by bearing (one to one, within the mark's half
-        width + 0.05 rad) gives a landmark measurement with laser accuracy; a mark with no
-        laser object gives a camera-only one (range from the mark's size) when the robot has
-        no laser; objects no mark labelled are obstacles (``id=None``
-        measurements are also returned for them, for nearest-neighbour tracking).
+        ``landmarks``: one measurement per labelled landmark, with R the perception's
+        covariance of the object centre (point scatter / n plus the URG noise floor); with no
+        laser at all, camera-only ones (range from the mark's size). Objects cut by the edge of
+        the opening angle (their centre is biased) are dropped. Objects no mark labelled are
+        ``obstacles`` and also ``id=None`` measurements (for nearest-neighbour tracking).
+        ``walls``: straight wall pieces (:func:`wall_directions`, beyond the paper).
     """
+    from nao_teach.perception.fusion import FusionConfig, PerceptionConfig, fuse, scan_objects
+    from nao_teach.perception.scan import Scan, segment
+
     cfg = config or MissionConfig()
     P = np.asarray(points_R, dtype=float).reshape(-1, 2)
+    dets = _detections(marks)
     out: list[Measurement] = []
-    R_laser = np.diag([cfg.sigma_range**2, cfg.sigma_bearing**2])
-    objects = []  # (ranges (n,), beam offsets from the bearing (n,), bearing, radius)
+    obs, radii = [], []
     walls = np.zeros((0, 2))
     if len(P):
         ranges = np.hypot(P[:, 0], P[:, 1])
         angles = np.arctan2(P[:, 1], P[:, 0])
+        order = np.argsort(angles, kind="stable")
+        scan = Scan(P[order], ranges[order], angles[order])
+        pcfg = PerceptionConfig(
+            max_object_size=cfg.max_object_size,
+            objects=cfg.objects,
+            fusion=FusionConfig(landmark_radius={d.id: 0.5 * float(mark_size(d.id)) for d in dets}),
+        )
+        walls = wall_directions(scan.points, segment(scan, pcfg.segment))
+        objs = scan_objects(scan, [d.bearing for d in dets] if dets else None, pcfg)
         # Objects at the edge of the opening angle are cut by it: their centre is biased.
         lo = max(float(cfg.laser_angle[0]), -2.09) + 3 * _URG_STEP
         hi = min(float(cfg.laser_angle[1]), 2.09) - 3 * _URG_STEP
-        all_segs = _segments(P, ranges, angles)
-        walls = wall_directions(P, all_segs)
-        segs = [
-            s
-            for s in all_segs
-            if _extent(P[s]) < 0.6 and angles[s].min() > lo and angles[s].max() < hi
-        ]
-        for s in _kmeans_objects(P, segs):
-            pts = P[s]
-            ext = _extent(pts)
-            rho = max(ext / 2.0, 0.01)
-            phi = float(np.arctan2(np.mean(np.sin(angles[s])), np.mean(np.cos(angles[s]))))
-            objects.append((ranges[s], angles[s] - phi, phi, rho))
-    used = set()
-    for m in sorted(marks, key=lambda m: m.range):
-        half = 0.5 * float(getattr(m, "size_x", 0.0)) + 0.05
-        best, best_d = None, half
-        for i, (_, _, phi, _) in enumerate(objects):
-            if i in used:
+
+        def inside(o) -> bool:
+            a = np.arctan2(o.points[:, 1], o.points[:, 0])
+            return bool(a.min() > lo and a.max() < hi)
+
+        meas, rest = fuse(dets, [o for o in objs if inside(o)], pcfg.fusion, cfg.objects)
+        for m in meas:
+            out.append(Measurement(int(m.id), np.array([m.range, m.bearing]), m.cov))
+        for o in rest:
+            obs.append(o.center)
+            radii.append(o.radius if o.radius is not None else 0.5 * _extent(o.points))
+            out.append(Measurement(None, np.array([o.range, o.bearing]), o.cov))
+    else:
+        for d in dets:  # no laser: the camera's range from the mark's size
+            if d.range is None:
                 continue
-            d = abs(float(wrap_angle(phi - m.bearing)))
-            if d <= best_d:
-                best, best_d = i, d
-        if best is not None:
-            used.add(best)
-            r_i, d_i, phi, _ = objects[best]
-            rho = 0.5 * float(mark_size(int(m.id)))
-            D, spread = _centre_range(r_i, d_i, rho, spread=True)
-            # A shape that is not the assumed circle (a box) scatters the per-beam centre
-            # ranges: that scatter enters R, so its biased range is not over-trusted.
-            R_m = R_laser + np.diag([cfg.shape_spread_gain * spread**2, 0.0])
-            out.append(Measurement(int(m.id), np.array([D, phi]), R_m))
-        elif len(P) == 0:
-            s_r = cfg.camera_range_frac * float(m.range)
-            R_cam = np.diag([s_r**2, cfg.sigma_bearing**2])
-            out.append(Measurement(int(m.id), np.array([float(m.range), float(m.bearing)]), R_cam))
-    obs, radii = [], []
-    for i, (r_i, d_i, phi, rho) in enumerate(objects):
-        if i in used:
-            continue
-        D = _centre_range(r_i, d_i, rho)
-        obs.append(D * np.array([np.cos(phi), np.sin(phi)]))
-        radii.append(rho)
-        out.append(Measurement(None, np.array([D, phi]), R_laser))
+            s_r = cfg.camera_range_frac * d.range
+            R_cam = np.diag([s_r**2, cfg.camera_bearing_sigma**2])
+            out.append(Measurement(d.id, np.array([d.range, d.bearing]), R_cam))
     return Perception(
         landmarks=out,
         obstacles=np.array(obs).reshape(-1, 2),
@@ -469,22 +457,6 @@ def wall_directions(points: Array, segs: list[np.ndarray], min_length: float = 0
         d = V[:, 1]
         out.append(((math.atan2(d[1], d[0]) + math.pi / 2) % math.pi - math.pi / 2, length))
     return np.array(out).reshape(-1, 2)
-
-
-def _centre_range(r_i: Array, delta_i: Array, rho: float, spread: bool = False):
-    """Range of a round object's centre from the points on its visible arc [m].
-
-    A beam at ``δ_i`` from the centre's bearing meets the circle of radius ``ρ`` at ``r_i``;
-    the law of cosines gives the centre's distance ``D_i = r_i cos δ_i + √(ρ² − r_i² sin² δ_i)``
-    for each point; the median of the ``D_i`` is robust to the grazing beams at the edges.
-    (The centroid of the arc lies in front of the centre: that bias is what this removes.)
-    """
-    s2 = rho**2 - (r_i * np.sin(delta_i)) ** 2
-    D = r_i * np.cos(delta_i) + np.sqrt(np.maximum(s2, 0.0))
-    med = float(np.median(D))
-    if not spread:
-        return med
-    return med, float(1.4826 * np.median(np.abs(D - med)))  # (range, robust scatter)
 
 
 def _extent(pts: Array) -> float:

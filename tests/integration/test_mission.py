@@ -203,9 +203,12 @@ def _run_with_steps(steps, **cfg):
 # ------------------------------------------------------------------- perception pieces
 
 
-def test_centre_range_removes_the_arc_bias():
+def test_perceive_removes_the_arc_bias_and_takes_r_from_perception():
+    from types import SimpleNamespace
+
     from nao_teach.geometry import ray_cast
-    from nao_teach.mission import _centre_range
+    from nao_teach.mission import perceive
+    from nao_teach.perception.objects import ObjectConfig, object_from_points
 
     angles = (np.arange(44, 726) - 384) * (2 * np.pi / 1024)
     for D, phi in [(0.8, 0.3), (1.5, -0.5), (2.5, 0.0)]:
@@ -214,9 +217,14 @@ def test_centre_range_removes_the_arc_bias():
         ok = np.isfinite(r)
         pts = np.stack([r[ok] * np.cos(angles[ok]), r[ok] * np.sin(angles[ok])], axis=1)
         centroid_range = float(np.hypot(*pts.mean(axis=0)))
-        est = _centre_range(r[ok], angles[ok] - phi, 0.06)
+        mark = SimpleNamespace(id=3, bearing=phi, range=D, size_x=0.1)
+        (m,) = [m for m in perceive(pts, [mark], lambda i: 0.12).landmarks if m.id == 3]
         assert D - centroid_range > 0.03  # the centroid of the arc lies well in front
-        assert abs(est - D) < 0.002
+        assert abs(m.z[0] - D) < 0.002 and abs(m.z[1] - phi) < 0.002
+        # R is the perception's covariance of the refitted centre (with the URG floor).
+        ref = object_from_points(pts, radius=0.06, cfg=ObjectConfig())
+        np.testing.assert_allclose(m.R, ref.cov)
+        assert m.R[0, 0] >= 0.01**2
 
 
 def test_perceive_labels_landmarks_and_leaves_obstacles():
