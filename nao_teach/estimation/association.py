@@ -15,6 +15,8 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from nao_teach.estimation.metrics import quadratic_form_inv
+
 __all__ = ["gate_threshold", "mahalanobis2", "nearest_neighbour", "innovations_all"]
 
 Array = NDArray[np.float64]
@@ -37,9 +39,15 @@ def gate_threshold(prob: float = 0.99, dof: int = 2) -> float:
 
 
 def mahalanobis2(nu: ArrayLike, S: ArrayLike) -> float:
-    """Squared Mahalanobis distance ``νᵀ S⁻¹ ν`` (by a solve)."""
-    nu = np.asarray(nu, dtype=float)
-    return float(nu @ np.linalg.solve(np.asarray(S, dtype=float), nu))
+    """Squared Mahalanobis distance ``νᵀ S⁻¹ ν`` (Cholesky factor and a triangular solve).
+
+    Raises
+    ------
+    ValueError
+        Naming ``S`` when it is singular, indefinite, non-symmetric, non-finite or of the wrong
+        shape, or ``nu`` when it is not a finite 1-D vector.
+    """
+    return quadratic_form_inv(nu, S, fn="mahalanobis2", v_name="nu", M_name="S")
 
 
 def innovations_all(x: ArrayLike, P: ArrayLike, z: ArrayLike, R: ArrayLike) -> tuple[Array, Array]:
@@ -126,7 +134,18 @@ def nearest_neighbour(
     nu, S = innovations_all(x, P, z, R)
     if nu.shape[0] == 0:
         return None, float("inf"), "new"
-    d2 = np.einsum("li,li->l", nu, np.linalg.solve(S, nu[:, :, None])[:, :, 0])
+    if not (np.isfinite(nu).all() and np.isfinite(S).all()):
+        raise ValueError(
+            "nearest_neighbour: the innovations or their covariances S = H P Hᵀ + R have NaN/inf:"
+            " check x, P, z and R"
+        )
+    try:
+        d2 = np.einsum("li,li->l", nu, np.linalg.solve(S, nu[:, :, None])[:, :, 0])
+    except np.linalg.LinAlgError:
+        raise ValueError(
+            "nearest_neighbour: an innovation covariance S = H P Hᵀ + R is singular: R (and the"
+            f" landmark block of P) must be positive definite, got R = {np.asarray(R).tolist()}"
+        ) from None
     thr = gate_threshold(gate, 2)
     amb = thr if ambiguity is None else float(ambiguity)
     order = np.argsort(d2)

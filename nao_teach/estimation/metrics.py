@@ -23,6 +23,7 @@ __all__ = [
     "landmark_rmse",
     "nees",
     "nis",
+    "quadratic_form_inv",
     "chi2_bounds",
     "fraction_inside",
     "monte_carlo",
@@ -112,15 +113,71 @@ def landmark_rmse(
     return float(np.sqrt(np.mean(np.sum((e - g) ** 2, axis=1))))
 
 
+def quadratic_form_inv(
+    v: ArrayLike, M: ArrayLike, *, fn: str = "nees", v_name: str = "err", M_name: str = "P"
+) -> float:
+    """``vᵀ M⁻¹ v`` for a covariance ``M``, by a Cholesky factor and one triangular solve.
+
+    Parameters
+    ----------
+    v : (n,) vector; M : (n, n) symmetric positive-definite covariance
+    fn, v_name, M_name : the caller's function and argument names, for the error messages
+
+    Raises
+    ------
+    ValueError
+        Naming ``M_name`` (or ``v_name``) when the shapes disagree, an entry is NaN/inf, ``M`` is
+        not symmetric, or ``M`` is not positive definite (singular or indefinite): numpy's
+        ``LinAlgError`` from inside a solve, or a silent NaN, would say neither which nor why.
+    """
+    v = np.asarray(v, dtype=float)
+    M = np.asarray(M, dtype=float)
+    if v.ndim != 1:
+        raise ValueError(f"{fn}: {v_name} must be a 1-D vector, got shape {v.shape}")
+    n = v.shape[0]
+    if M.shape != (n, n):
+        raise ValueError(
+            f"{fn}: {M_name} must have shape {(n, n)} for {v_name} of length {n}, got {M.shape}"
+        )
+    if not np.isfinite(v).all():
+        raise ValueError(f"{fn}: {v_name} has NaN/inf: {v.tolist()}")
+    if not np.isfinite(M).all():
+        raise ValueError(f"{fn}: {M_name} has NaN/inf entries")
+    scale = float(np.abs(M).max()) if n else 0.0
+    if not np.allclose(M, M.T, rtol=1e-9, atol=1e-12 * scale):
+        raise ValueError(
+            f"{fn}: {M_name} is not symmetric (max |{M_name} - {M_name}ᵀ| ="
+            f" {float(np.abs(M - M.T).max()):.3g})"
+        )
+    try:
+        L = np.linalg.cholesky(M)
+    except np.linalg.LinAlgError:
+        eig = np.linalg.eigvalsh(M)
+        raise ValueError(
+            f"{fn}: {M_name} is not positive definite (singular or indefinite): smallest"
+            f" eigenvalue {float(eig[0]):.3g}"
+        ) from None
+    from scipy.linalg import solve_triangular
+
+    w = solve_triangular(L, v, lower=True, check_finite=False)
+    return float(w @ w)
+
+
 def nees(err: ArrayLike, P: ArrayLike) -> float:
-    """Normalised estimation error squared ``eᵀ P⁻¹ e`` (by a solve). Wrap angle errors first."""
-    err = np.asarray(err, dtype=float)
-    return float(err @ np.linalg.solve(np.asarray(P, dtype=float), err))
+    """Normalised estimation error squared ``eᵀ P⁻¹ e``. Wrap angle errors first.
+
+    Raises
+    ------
+    ValueError
+        If ``P`` is singular, indefinite, non-symmetric, non-finite or of the wrong shape, or
+        ``err`` is not a finite 1-D vector (see :func:`quadratic_form_inv`).
+    """
+    return quadratic_form_inv(err, P, fn="nees", v_name="err", M_name="P")
 
 
 def nis(nu: ArrayLike, S: ArrayLike) -> float:
-    """Normalised innovation squared ``νᵀ S⁻¹ ν``."""
-    return nees(nu, S)
+    """Normalised innovation squared ``νᵀ S⁻¹ ν``; ValueError naming ``S`` as :func:`nees`."""
+    return quadratic_form_inv(nu, S, fn="nis", v_name="nu", M_name="S")
 
 
 def chi2_bounds(dof: int, n_runs: int = 1, alpha: float = 0.05) -> tuple[float, float]:

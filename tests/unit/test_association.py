@@ -34,6 +34,21 @@ def test_gate_threshold_is_the_chi2_quantile():
     assert mahalanobis2([2.0, 0.0], np.diag([4.0, 1.0])) == pytest.approx(1.0)
 
 
+def test_mahalanobis2_rejects_a_bad_S_by_name():
+    with pytest.raises(ValueError, match=r"mahalanobis2: S is not positive definite"):
+        mahalanobis2([1.0, 0.0], [[1.0, 1.0], [1.0, 1.0]])
+    with pytest.raises(ValueError, match=r"mahalanobis2: S has NaN/inf"):
+        mahalanobis2([1.0, 0.0], [[np.nan, 0.0], [0.0, 1.0]])
+
+
+def test_nearest_neighbour_singular_S_is_a_clear_error():
+    x, P = _map([[3.0, 0.0]], sd=0.0)  # exact map and pose: S = R
+    with pytest.raises(ValueError, match=r"nearest_neighbour: .*S = H P Hᵀ \+ R is singular"):
+        nearest_neighbour(x, P, [3.0, 0.0], np.zeros((2, 2)))
+    with pytest.raises(ValueError, match=r"nearest_neighbour: .*NaN/inf"):
+        nearest_neighbour(x, P, [3.0, 0.0], np.full((2, 2), np.nan))
+
+
 def test_innovations_all_match_one_at_a_time():
     rng = np.random.default_rng(0)
     x = np.concatenate(([0.3, -0.2, 2.8], rng.uniform(-3, 3, 8)))

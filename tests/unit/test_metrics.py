@@ -69,6 +69,38 @@ def test_nees_nis_and_chi2_bounds():
     assert mt.fraction_inside([1.0, 2.0, 5.0, 3.0], 1.5, 3.5) == pytest.approx(0.5)
 
 
+def test_nees_matches_the_explicit_inverse():
+    rng = np.random.default_rng(2)
+    A = rng.normal(size=(3, 3))
+    P = A @ A.T + 0.1 * np.eye(3)
+    e = rng.normal(size=3)
+    assert mt.nees(e, P) == pytest.approx(float(e @ np.linalg.inv(P) @ e), rel=1e-10)
+
+
+@pytest.mark.parametrize(
+    "err, P, match",
+    [
+        ([1.0, 2.0], [[1.0, 1.0], [1.0, 1.0]], r"nees: P is not positive definite .*singular"),
+        ([1.0, 2.0], np.zeros((2, 2)), r"nees: P is not positive definite"),
+        ([1.0, 2.0], np.diag([1.0, -4.0]), r"nees: P is not positive definite.*-4"),
+        ([1.0, 2.0], [[1.0, np.nan], [np.nan, 1.0]], r"nees: P has NaN/inf"),
+        ([1.0, 2.0], [[1.0, np.inf], [0.0, 1.0]], r"nees: P has NaN/inf"),
+        ([1.0, 2.0], [[1.0, 0.5], [0.0, 1.0]], r"nees: P is not symmetric"),
+        ([1.0, 2.0], np.eye(3), r"nees: P must have shape \(2, 2\).*got \(3, 3\)"),
+        ([1.0, np.nan], np.eye(2), r"nees: err has NaN/inf"),
+        ([[1.0, 2.0]], np.eye(2), r"nees: err must be a 1-D vector"),
+    ],
+)
+def test_nees_rejects_a_bad_covariance_by_name(err, P, match):
+    with pytest.raises(ValueError, match=match):
+        mt.nees(err, P)
+
+
+def test_nis_names_S():
+    with pytest.raises(ValueError, match=r"nis: S is not positive definite"):
+        mt.nis([1.0, 0.0], np.zeros((2, 2)))
+
+
 def test_nees_of_a_consistent_gaussian_is_inside_the_bounds():
     # draw e ~ N(0, P) for 200 runs: the average NEES must fall inside the 99 % bounds
     rng = np.random.default_rng(5)
