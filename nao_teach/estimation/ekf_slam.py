@@ -25,6 +25,7 @@ gating, outlier counting and a landmark initialisation that one outlier cannot p
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -774,6 +775,15 @@ class SLAMSettings:
             )
 
 
+def _landmark_id(lid: object, what: str) -> int:
+    """``lid`` as an int landmark id; TypeError naming ``what`` unless it is an integer."""
+    if isinstance(lid, bool) or not isinstance(lid, numbers.Integral):
+        raise TypeError(
+            f"EKFSLAM.{what} must be an integer landmark id, got {lid!r} ({type(lid).__name__})"
+        )
+    return int(lid)
+
+
 class EKFSLAM:
     """EKF-SLAM with known association by landmark id (the camera's Naomark number).
 
@@ -817,7 +827,7 @@ class EKFSLAM:
                 pos, cov = _vec(val[0], f"known_landmarks[{lid}]", 2), _cov(val[1], "cov", 2)
             else:
                 pos, cov = _vec(val, f"known_landmarks[{lid}]", 2), None
-            self._known[int(lid)] = (pos, cov)
+            self._known[_landmark_id(lid, "known_landmarks key")] = (pos, cov)
         self._tentative: dict[int, list[tuple[Array, Array]]] = {}
         self._gate = gate_threshold(settings.gate_prob, 2)
         self._confirm_gate = gate_threshold(settings.confirm_gate_prob, 2)
@@ -879,8 +889,14 @@ class EKFSLAM:
         self._x, self._P = predict_odometry(self._x, self._P, delta, Q)
 
     # -- correction
-    def _valid_z(self, z: ArrayLike) -> Array | None:
-        z = np.asarray(z, dtype=float)
+    def _valid_z(self, z: ArrayLike, where: str) -> Array | None:
+        try:
+            z = np.asarray(z, dtype=float)
+        except (TypeError, ValueError):
+            # Not numbers at all (a string, a ragged list): the caller's bug, not a bad reading.
+            raise TypeError(
+                f"EKFSLAM.{where}: z must be [range, bearing] as two numbers, got {z!r}"
+            ) from None
         if z.shape != (2,):
             return None
         r, b = z.tolist()
@@ -902,14 +918,21 @@ class EKFSLAM:
         ------
         ValueError
             if ``R`` is not a finite symmetric positive-definite (2, 2) matrix.
+        TypeError
+            if ``lid`` is not an integer (bool, float, str... : ``int()`` would silently merge
+            2.7 into landmark 2) or ``z`` is not numeric (e.g. a string).
+
+        A bad ``R``, ``lid`` or non-numeric ``z`` is the caller's bug and raises; a numeric
+        ``z`` that is NaN/inf/range ≤ 0/wrong shape is a bad reading and is rejected. Either
+        way the state is untouched.
         """
+        lid = _landmark_id(lid, "update_landmark: lid")
         R = np.asarray(R, dtype=float)
         _check_z_R([1.0, 0.0], R)  # R errors are the caller's bug: raise, do not count
-        zz = self._valid_z(z)
+        zz = self._valid_z(z, "update_landmark")
         if zz is None:
             self.rejected += 1
             return "rejected"
-        lid = int(lid)
         x, P = self._x, self._P
         if lid in self._known:
             pos, cov = self._known[lid]
@@ -991,7 +1014,7 @@ class EKFSLAM:
         """
         R = np.asarray(R, dtype=float)
         _check_z_R([1.0, 0.0], R)
-        zz = self._valid_z(z)
+        zz = self._valid_z(z, "update_unknown")
         if zz is None:
             self.rejected += 1
             return None, "rejected"

@@ -196,7 +196,6 @@ def test_bearing_wrap_in_update():
 
 
 def test_update_known_equals_pose_only_ekf():
-    rng = np.random.default_rng(5)
     x = np.array([1.0, 0.5, 0.3])
     P = np.diag([0.02, 0.03, 0.01])
     m = np.array([3.0, 2.0])
@@ -207,7 +206,6 @@ def test_update_known_equals_pose_only_ekf():
     xg, Pg, _ = ekf.update(x, P, z, zh, H_r, R)
     np.testing.assert_allclose(xs, xg, atol=1e-12)
     np.testing.assert_allclose(Ps, Pg, atol=1e-12)
-    assert rng is not None
 
 
 def _simulate(rng, n_steps=60, landmarks=None, q=(0.02, 0.01, 0.01), r=(0.05, 0.01)):
@@ -294,6 +292,39 @@ def test_class_bad_measurements_rejected_and_counted():
     # a gross outlier on both range and bearing is gated out
     assert f.update_landmark(3, [5.0, 1.5], R0) == "rejected"
     np.testing.assert_array_equal(f.x, x0)
+
+
+@pytest.mark.parametrize(
+    "lid, z, exc, match",
+    [
+        (1, "ab", TypeError, r"update_landmark: z must be \[range, bearing\].*got 'ab'"),
+        (1, [[1.0], [2.0, 3.0]], TypeError, r"update_landmark: z must be \[range, bearing\]"),
+        ([3], [2.0, 0.1], TypeError, r"update_landmark: lid must be an integer.*\[3\] \(list\)"),
+        ("3", [2.0, 0.1], TypeError, r"update_landmark: lid must be an integer.*'3' \(str\)"),
+        (2.7, [2.0, 0.1], TypeError, r"update_landmark: lid must be an integer.*2\.7 \(float\)"),
+        (True, [2.0, 0.1], TypeError, r"update_landmark: lid must be an integer.*True \(bool\)"),
+    ],
+)
+def test_class_caller_bugs_raise_naming_the_argument(lid, z, exc, match):
+    f = es.EKFSLAM([0.0, 0.0, 0.0], settings=es.SLAMSettings(confirm_sightings=1))
+    assert f.update_landmark(3, [2.0, 0.1], R0) == "initialised"
+    before = _snapshot(f), f.rejected
+    with pytest.raises(exc, match=match):
+        f.update_landmark(lid, z, R0)
+    after = _snapshot(f), f.rejected
+    np.testing.assert_array_equal(after[0][0], before[0][0])
+    np.testing.assert_array_equal(after[0][1], before[0][1])
+    assert after[0][2:] == before[0][2:] and after[1] == before[1]
+
+
+def test_class_numpy_integer_id_and_bad_known_id():
+    f = es.EKFSLAM([0.0, 0.0, 0.0], settings=es.SLAMSettings(confirm_sightings=1))
+    assert f.update_landmark(np.int64(3), [2.0, 0.1], R0) == "initialised"
+    assert f.update_landmark(3, [2.0, 0.1], R0) == "updated"  # the same landmark
+    with pytest.raises(TypeError, match=r"update_unknown: z must be"):
+        f.update_unknown("ab", R0)
+    with pytest.raises(TypeError, match=r"known_landmarks key must be an integer.*1\.5"):
+        es.EKFSLAM([0.0, 0.0, 0.0], known_landmarks={1.5: [1.0, 2.0]})
 
 
 def test_class_non_pd_covariances_raise_and_leave_state():
