@@ -214,7 +214,10 @@ def update(
         L = np.linalg.cholesky(Z)
     except np.linalg.LinAlgError:
         raise ValueError("Z = H P Hᵀ + R: not positive definite") from None
-    # eq. 4 K = P Hᵀ Z⁻¹, by two triangular solves on the Cholesky factor (no explicit inverse)
+    # eq. 4 K = P Hᵀ Z⁻¹ with Z = L Lᵀ: solve with L, then with Lᵀ (no explicit inverse). The
+    # factor L is needed anyway (the PD check, and nis = ‖L⁻¹ν‖²); the solves are numpy's
+    # general LU ones: scipy's solve_triangular / cho_solve skip the LU but cost more per call,
+    # ~15–30 % slower for the whole gain at m = 2, n = 3–43 (timeit, scipy 1.17).
     K = np.linalg.solve(L.T, np.linalg.solve(L, PHt.T)).T  # (n, m)
     w = np.linalg.solve(L, nu)
     nis = float(w @ w)
