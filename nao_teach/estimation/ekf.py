@@ -216,8 +216,9 @@ def update(
         raise ValueError("Z = H P Hᵀ + R: not positive definite") from None
     # eq. 4 K = P Hᵀ Z⁻¹ with Z = L Lᵀ: solve with L, then with Lᵀ (no explicit inverse). The
     # factor L is needed anyway (the PD check, and nis = ‖L⁻¹ν‖²); the solves are numpy's
-    # general LU ones: scipy's solve_triangular / cho_solve skip the LU but cost more per call,
-    # ~15–30 % slower for the whole gain at m = 2, n = 3–43 (timeit, scipy 1.17).
+    # general LU ones: scipy's solve_triangular / cho_solve skip the LU but cost more per call:
+    # for m = 2 the whole gain took 17 µs here vs 20–22 µs with scipy at n = 3, 19 vs 19.4–20 µs
+    # at n = 43 (timeit, scipy 1.17); scipy only wins from m ≈ 6 (24 vs 21 µs).
     K = np.linalg.solve(L.T, np.linalg.solve(L, PHt.T)).T  # (n, m)
     w = np.linalg.solve(L, nu)
     nis = float(w @ w)
