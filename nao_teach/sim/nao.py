@@ -237,7 +237,7 @@ class SimNao:
         if moving:
             # Belief: the commanded motion, with a little relative noise on the increment.
             n = (
-                self.rng.standard_normal(6)
+                self.rng.standard_normal(6).tolist()
                 if (e.odometry_noise or e.slip_xy or e.slip_theta)
                 else _ZERO6
             )
@@ -247,7 +247,7 @@ class SimNao:
                 vy_c * h * (1 + k * n[1]),
                 wz_c * h * (1 + k * n[2]),
             )
-            x, y, th = self._odo
+            x, y, th = self._odo.tolist()
             c, s = math.cos(th), math.sin(th)
             th = (th + dth + math.pi) % (2 * math.pi) - math.pi
             self._odo = np.array([x + c * dx - s * dy, y + s * dx + c * dy, th])

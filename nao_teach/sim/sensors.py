@@ -71,6 +71,8 @@ _LASER_ANGLES = (np.arange(STEP_FIRST, STEP_LAST + 1) - STEP_CENTER) * (2 * np.p
 _LASER_ANGLES.flags.writeable = False
 _LASER_DX, _LASER_DY = np.cos(_LASER_ANGLES), np.sin(_LASER_ANGLES)
 _URG_MAX = DETECTING_LENGTH_MAX_MM / 1000.0
+_LASER_DXY = np.stack([_LASER_DX, _LASER_DY])  # (2, 682)
+_LASER_DXY.flags.writeable = False
 #: the 682 beams as a ready-to-cast fan (read-only arrays)
 _LASER_FAN = RayFan(_LASER_ANGLES, _LASER_DX, _LASER_DY)
 
@@ -227,12 +229,11 @@ def laser_rows(
     mm = np.rint(r * 1000.0)  # inf (no hit) fails the length test
     ok = _angle_mask(cfg.min_angle, cfg.max_angle) & (mm >= cfg.min_length_mm)
     ok &= mm <= cfg.max_length_mm
-    L = mm[ok]
-    a = _LASER_ANGLES[ok]
-    x = np.rint(L * _LASER_DX[ok]).astype(np.int64)
-    y = np.rint(L * _LASER_DY[ok]).astype(np.int64)
-    L = L.astype(np.int64)
-    rows = list(map(list, zip(L.tolist(), a.tolist(), x.tolist(), y.tolist(), strict=True)))
+    idx = np.flatnonzero(ok)  # one scan of the mask, then gathers
+    L = mm[idx]
+    x, y = np.rint(L * _LASER_DXY[:, idx]).astype(np.int64).tolist()  # [mm] in R
+    a = _LASER_ANGLES[idx].tolist()
+    rows = list(map(list, zip(L.astype(np.int64).tolist(), a, x, y, strict=True)))
     rows.extend(map(list, repeat(_PAD, N_BEAMS - len(rows))))
     return rows
 
@@ -349,14 +350,12 @@ def landmark_detections(
     if not sc.landmarks:
         return []
     X = world.true_pose()
-    centers = np.array([lm.shape.center for lm in sc.landmarks])
+    centers, half_diam, half_h = world.static_memo("landmark_arrays", lambda: _landmark_arrays(sc))
     rel = centers - X[:2]
     d = np.hypot(rel[:, 0], rel[:, 1])
     alpha = (np.arctan2(rel[:, 1], rel[:, 0]) - X[2] + np.pi) % (2 * np.pi) - np.pi
-    diam = np.array([lm.shape.diameter for lm in sc.landmarks])
-    size = 2.0 * np.arctan2(diam / 2.0, d)
-    heights = np.array([lm.height for lm in sc.landmarks])
-    beta = np.arctan2(cam.height - heights / 2.0, d)
+    size = 2.0 * np.arctan2(half_diam, d)
+    beta = np.arctan2(cam.height - half_h, d)
     cand = (
         (d <= cam.max_range)
         & (np.abs(alpha) + size / 2 <= cam.hfov / 2)
@@ -367,8 +366,7 @@ def landmark_detections(
         return []
     g = world.geometry()
     T = ray_hits(X[:2], X[2] + alpha[idx], g.segments, g.circles)  # (c, P) every hit
-    prim_lm = np.array([i if kind == "landmark" else -1 for kind, i in g.owners], dtype=np.int64)
-    prim_h = np.concatenate([g.seg_height, g.circ_height])
+    prim_lm, prim_h = g.landmark_ids, g.heights
     out = []
     for row, j in enumerate(idx.tolist()):
         lm = sc.landmarks[j]
@@ -393,6 +391,16 @@ def landmark_detections(
         out.append((float(d[j]), [[0, a, b, sx, sx, 0.0], [int(lm.id)]]))
     out.sort(key=lambda t: t[0])
     return [m for _, m in out]
+
+
+def _landmark_arrays(sc: Any) -> tuple[Array, Array, Array]:
+    """Per landmark: centres (n, 2) [m, W], half diameters (n,) and half heights (n,) [m]."""
+    centers = np.array([lm.shape.center for lm in sc.landmarks], dtype=float).reshape(-1, 2)
+    half_diam = np.array([lm.shape.diameter for lm in sc.landmarks], dtype=float) / 2.0
+    half_h = np.array([lm.height for lm in sc.landmarks], dtype=float) / 2.0
+    for a in (centers, half_diam, half_h):
+        a.flags.writeable = False
+    return centers, half_diam, half_h
 
 
 def landmark_detected_value(

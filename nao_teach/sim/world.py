@@ -491,6 +491,8 @@ def load_scenario(scenario: str | Path | Mapping | Scenario) -> Scenario:
 
 # ------------------------------------------------------------------------------------- world
 
+_MISSING = object()  # static_memo's "not computed yet"
+
 
 @dataclass(frozen=True)
 class Geometry:
@@ -593,11 +595,15 @@ class World:
         self.collisions = 0
         self._steps = 0
         self._acc = 0.0
-        self._v_R = np.zeros(3)
+        self._v_R = (0.0, 0.0, 0.0)
         self._last_sep: dict[int, float] = {}
         #: bumped whenever anything may have moved; keys :meth:`memo`
         self.version = 0
         self._memo: dict[str, tuple[int, Any]] = {}
+        self._static_memo: dict[str, Any] = {}
+        # last values written to the control body (step writes only changes)
+        self._ctrl_w = 0.0
+        self._ctrl_key: tuple[float, float, float] | None = None
 
         sc = self.scenario
         space = pymunk.Space()
@@ -748,10 +754,14 @@ class World:
         This is the velocity after the walking-error model (see :mod:`nao_teach.sim.nao`); it is
         held until changed. Static objects stop the robot; movable ones are pushed.
         """
-        v = np.asarray(v_R, dtype=float).reshape(-1)
-        if v.shape != (3,) or not np.all(np.isfinite(v)):
+        # plain floats (this runs at every control tick): a tuple of 3 finite numbers
+        try:
+            vx, vy, wz = (float(x) for x in v_R)
+        except (TypeError, ValueError):
+            vx = vy = wz = math.nan
+        if not (math.isfinite(vx) and math.isfinite(vy) and math.isfinite(wz)):
             raise ValueError(f"World.set_body_velocity: need 3 finite numbers, got {v_R!r}")
-        self._v_R = v
+        self._v_R = (vx, vy, wz)
 
     def step(self, duration: float) -> None:
         """Advance the simulation by ``duration`` [s] in fixed steps of :attr:`dt`.
@@ -764,22 +774,27 @@ class World:
         self._acc += float(duration)
         n = int(math.floor(self._acc / self.dt + 1e-9))
         self._acc -= n * self.dt
+        if not n:
+            return
         body, ctrl, space, dt = self.robot_body, self.control_body, self.space, self.dt
-        vx, vy, wz = (float(v) for v in self._v_R)
-        if n:
-            ctrl.angular_velocity = wz
-        last = None
+        vx, vy, wz = self._v_R
+        # pymunk attribute writes are slow (Python-level __setattr__): write only on change
+        if wz != self._ctrl_w:
+            ctrl.angular_velocity = self._ctrl_w = wz
+        last = self._ctrl_key
         for _ in range(n):
             # the body velocity is held in R: turn it into W whenever the heading changed
-            th = body.angle
-            if th != last:
+            key = (body.angle, vx, vy)
+            if key != last:
+                th = key[0]
                 c, s = math.cos(th), math.sin(th)
                 ctrl.velocity = (c * vx - s * vy, s * vx + c * vy)
-                last = th
+                last = key
             space.step(dt)
             self._steps += 1
-            self.version += 1
             self.time = self._steps * dt
+        self._ctrl_key = last
+        self.version += n
 
     # ------------------------------------------------------------------------------- queries
 
@@ -802,6 +817,7 @@ class World:
         for b in (self.robot_body, self.control_body):
             b.position, b.angle = (x, y), th
             b.velocity, b.angular_velocity = (0.0, 0.0), 0.0
+        self._ctrl_w, self._ctrl_key = 0.0, None
         self.space.reindex_shapes_for_body(self.robot_body)
         self.version += 1
 
@@ -816,6 +832,14 @@ class World:
         value = compute()
         self._memo[key] = (self.version, value)
         return value
+
+    def static_memo(self, key: str, compute: Any) -> Any:
+        """``compute()``, cached for the world's lifetime: things of the scenario that never
+        change (e.g. the landmarks' arrays used by the camera)."""
+        hit = self._static_memo.get(key, _MISSING)
+        if hit is _MISSING:
+            hit = self._static_memo[key] = compute()
+        return hit
 
     def obstacle_poses(self) -> Array:
         """(n_obstacles, 3) current ``[x, y, angle]`` of every obstacle (static ones fixed)."""
