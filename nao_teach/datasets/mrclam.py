@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import io
 import json
+import math
 import sys
 import time
 import warnings
@@ -345,6 +346,16 @@ def run(log: MRCLAMLog, mode: str = "slam", settings: RunSettings | None = None)
     return out
 
 
+def _check_window(start: float | None, duration: float | None) -> str | None:
+    """What is wrong with ``--start``/``--duration`` (None if nothing): finite, start ≥ 0,
+    duration > 0 (argparse's ``float`` accepts ``nan``, ``inf`` and negatives)."""
+    if start is not None and not (math.isfinite(start) and start >= 0.0):
+        return f"--start: must be a finite number of seconds >= 0, got {start}"
+    if duration is not None and not (math.isfinite(duration) and duration > 0.0):
+        return f"--duration: must be a finite number of seconds > 0, got {duration}"
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
     """``nao-teach mrclam DIR --robot N [--mode slam|loc|dr] [--json]``."""
     ap = argparse.ArgumentParser(
@@ -362,13 +373,25 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--duration", type=float, default=None, help="only this many seconds")
     ap.add_argument("--json", action="store_true", help="print one JSON object on the last line")
     args = ap.parse_args(argv)
+    bad = _check_window(args.start, args.duration)
+    if bad:
+        print(f"nao-teach mrclam: {bad}", file=sys.stderr)
+        return 2
     directory = Path(args.dir) if args.dir else data_dir() / "MRCLAM_Dataset7"
     try:
         log = load(directory, args.robot)
         if args.start is not None or args.duration is not None:
+            span = float(log.odometry[-1, 0] - log.odometry[0, 0])
             t0 = log.odometry[0, 0] + (args.start or 0.0)
             t1 = t0 + (args.duration if args.duration is not None else np.inf)
             log = log.slice(t0, t1)
+            if log.odometry.shape[0] < 2:
+                print(
+                    f"nao-teach mrclam: --start {args.start} --duration {args.duration}: the"
+                    f" window holds fewer than 2 odometry rows (the log spans {span:.1f} s)",
+                    file=sys.stderr,
+                )
+                return 2
         res = run(log, args.mode)
     except DataError as exc:
         print(f"nao-teach mrclam: {exc}", file=sys.stderr)

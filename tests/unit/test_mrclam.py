@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -114,6 +115,36 @@ def test_main_json_last_line(tmp_path, capsys):
     for key in ("ate_rmse_m", "ate_rmse_aligned_m", "landmark_rmse_aligned_m", "runtime_s"):
         assert isinstance(out[key], float)
     assert out["updates"] > 0 and out["rejected"] == 0
+
+
+@pytest.mark.parametrize(
+    "opts, match",
+    [
+        (["--duration", "-5"], r"--duration: must be a finite number of seconds > 0, got -5\.0"),
+        (["--duration", "0"], r"--duration: must be .* > 0, got 0\.0"),
+        (["--duration", "nan"], r"--duration: must be a finite .* got nan"),
+        (["--duration", "inf"], r"--duration: must be a finite .* got inf"),
+        (["--start", "nan"], r"--start: must be a finite number of seconds >= 0, got nan"),
+        (["--start", "-1"], r"--start: must be .* >= 0, got -1\.0"),
+        (
+            ["--start", "100"],
+            r"--start 100\.0 --duration None: the window holds fewer than 2"
+            r" odometry rows \(the log spans 10\.0 s\)",
+        ),
+    ],
+)
+def test_main_bad_window_names_the_option(tmp_path, capsys, opts, match):
+    d = _synthetic(tmp_path / "ds")
+    assert mrclam.main([str(d), "--robot", "1", *opts]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("nao-teach mrclam: ") and re.search(match, err), err
+
+
+def test_main_window_runs_on_the_slice(tmp_path, capsys):
+    d = _synthetic(tmp_path / "ds")
+    assert mrclam.main([str(d), "--robot", "1", "--start", "2", "--duration", "5", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert out["updates"] > 0
 
 
 @pytest.mark.skipif(not D7.is_dir(), reason=f"MRCLAM Dataset 7 not found in {D7}")
