@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import nao_teach.sim.sensors as sim
+import nao_teach.sim.world as world_mod
 from nao_teach.geometry import range_bearing, ray_cast
 from nao_teach.perception import (
     Detection,
@@ -100,9 +102,6 @@ def test_landmark_detected_conversion():
 
 
 # -- in the simulator --------------------------------------------------------------------------
-
-sim = pytest.importorskip("nao_teach.sim.sensors")
-world_mod = pytest.importorskip("nao_teach.sim.world")
 
 
 def _poses(sc, rng, n, clearance=0.35):

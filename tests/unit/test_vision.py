@@ -8,6 +8,8 @@ import json
 import numpy as np
 import pytest
 
+import nao_teach.sim.sensors as sensors
+import nao_teach.sim.world as world_mod
 from nao_teach.datasets.recognition_db import load_db, save_db
 from nao_teach.geometry import range_bearing
 from nao_teach.perception.vision import (
@@ -80,9 +82,6 @@ def test_bad_images():
 
 # -- in the simulator ------------------------------------------------------------------------
 
-sensors = pytest.importorskip("nao_teach.sim.sensors")
-world_mod = pytest.importorskip("nao_teach.sim.world")
-
 #: A room with all eight palette landmarks and dull obstacles among them.
 ROOM = {
     "name": "vision_room",
@@ -152,12 +151,29 @@ def test_learnt_models_are_distinct(room):
     assert np.min(d[~np.eye(len(chroma), dtype=bool)]) > 0.06  # farther than the match gate
 
 
+def _visible_part_bearing(X, lm, width, hfov):
+    """Bearing of the centre of the part of round landmark ``lm`` inside the field of view.
+
+    The landmark spans the bearings ``b ± asin(radius / r)`` (its tangents from the camera);
+    clipped to ``±hfov/2`` and mapped to image columns (pinhole), the blob's centre column is
+    the middle of the clipped span. None when no part of it is in view.
+    """
+    r, b = range_bearing(X, np.array(lm.shape.center))
+    half = np.arcsin(min(1.0, lm.shape.radius / r))
+    lo, hi = max(b - half, -hfov / 2), min(b + half, hfov / 2)
+    if lo >= hi:
+        return None
+    f = focal_length_px(width, hfov)
+    u_left, u_right = width / 2 - f * np.tan(hi), width / 2 - f * np.tan(lo)
+    return float(bearing_from_column((u_left + u_right) / 2, width, hfov))
+
+
 @pytest.mark.parametrize("size", [(160, 120), (320, 240)])
 def test_recognition_accuracy_on_rendered_images(room, size):
     """≥ 95 % correct ids for landmarks in view within 3 m; no obstacle ever a landmark."""
     sc, cam, w, db = room
     rng = np.random.default_rng(size[0])
-    n_in_view = n_correct = n_reported = 0
+    n_in_view = n_correct = n_reported = n_truncated = 0
     for pose in _poses(sc, rng, 60):
         w.set_true_pose(pose)
         X = w.true_pose()
@@ -173,11 +189,20 @@ def test_recognition_accuracy_on_rendered_images(room, size):
                 continue
             # a reported landmark is that landmark, at its bearing (and in front of the
             # camera): an obstacle is never reported as a landmark
-            r, b = range_bearing(X, np.array(sc.landmark(d.id).shape.center))
+            lm = sc.landmark(d.id)
+            r, b = range_bearing(X, np.array(lm.shape.center))
             n_reported += 1
-            err = abs(np.angle(np.exp(1j * (b - d.bearing))))
-            assert err < 0.05 or (d.truncated and err < NAO_HFOV / 2 + 0.1)
+            if d.truncated:
+                # cut by the image border: it must be (partly) in view and its bearing the
+                # centre of the visible part, within a pixel (measured: ≤ 0.2 px)
+                n_truncated += 1
+                vis = _visible_part_bearing(X, lm, size[0], cam.hfov)
+                assert vis is not None, (pose, d)
+                assert abs(d.bearing - vis) < cam.hfov / size[0], (pose, d, vis)
+            else:
+                assert abs(np.angle(np.exp(1j * (b - d.bearing)))) < 0.05, (pose, d, b)
     assert n_in_view >= 30 and n_reported >= n_correct
+    assert n_truncated <= 0.25 * n_reported  # border cases stay the exception
     assert n_correct / n_in_view >= 0.95
 
 
