@@ -40,7 +40,13 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from nao_teach.control.avoidance import AvoidanceConfig, StopAndTurn, avoid
+from nao_teach.control.avoidance import (
+    AvoidanceConfig,
+    StopAndTurn,
+    avoid,
+    side_ranges,
+    side_veto,
+)
 from nao_teach.control.pi import PathFollower, PathFollowerConfig, path_errors
 from nao_teach.control.planner import VFHConfig, VFHPlanner
 from nao_teach.estimation import ekf_slam
@@ -835,6 +841,9 @@ def run_mission(
             if rc is not None:
                 cmd = rc
                 follower.reset()
+            elif cfg.reflex.side_security is not None and len(per.points):
+                # Beyond the paper: the laser watches the sides the sonar cones miss.
+                cmd = side_veto(cmd, *side_ranges(per.points), cfg.reflex.side_security)
         elif cfg.avoidance == "vfh" and cfg.controller == "pi":
             # The follower's way (its heading and its direction of motion) blocked in the
             # histogram → VFH+ steers toward a point ahead on the path, and keeps steering for

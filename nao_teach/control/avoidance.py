@@ -27,7 +27,18 @@ import numpy as np
 
 from nao_teach.geometry import wrap_angle
 
-__all__ = ["avoid", "AvoidanceConfig", "AvoidState", "StopAndTurn", "stopping_distance"]
+__all__ = [
+    "avoid",
+    "AvoidanceConfig",
+    "AvoidState",
+    "StopAndTurn",
+    "stopping_distance",
+    "side_ranges",
+    "side_veto",
+]
+
+#: the sonar cones together cover ±(25° + 30°) about the forward axis [rad]
+SONAR_COVER = np.radians(55.0)
 
 
 def avoid(
@@ -92,6 +103,44 @@ def stopping_distance(speed: float = 0.1, period: float = 0.1, decel_time: float
     return float(speed) * (float(period) + float(decel_time))
 
 
+def side_ranges(points_R, cover: float = SONAR_COVER, rear: float = np.radians(120.0)):
+    """Nearest laser range on each side outside the sonar cones [m]: ``(left, right)``.
+
+    ``points_R`` (N, 2) laser points in R [m]; the sides are the bearings in ``(cover, rear]``
+    (left, positive) and ``[-rear, -cover)`` (right); ``inf`` where nothing is seen.
+    """
+    p = np.asarray(points_R, dtype=float).reshape(-1, 2)
+    if len(p) == 0:
+        return float("inf"), float("inf")
+    a = np.arctan2(p[:, 1], p[:, 0])
+    r = np.hypot(p[:, 0], p[:, 1])
+    left = r[(a > cover) & (a <= rear)]
+    right = r[(a < -cover) & (a >= -rear)]
+    return (
+        float(left.min()) if len(left) else float("inf"),
+        float(right.min()) if len(right) else float("inf"),
+    )
+
+
+def side_veto(
+    command, side_left: float, side_right: float, side_security: float
+) -> tuple[float, float, float]:
+    """Veto the parts of a command that move the robot toward a near side (beyond the paper).
+
+    ``command`` ``(vx, vy, wz)`` in R; ``side_left``/``side_right`` the laser's nearest
+    ranges beside the robot (:func:`side_ranges`) [m]. A side nearer than ``side_security``
+    gets no sidestep (``vy``) and no turn (``wz``) toward it: the robot walks straight on past
+    the obstacle the sonar cones no longer see, instead of the path follower curving it into
+    that obstacle. Forward speed is kept (walking past a thing beside you is safe).
+    """
+    vx, vy, wz = (float(v) for v in command)
+    if side_left < side_security:
+        vy, wz = min(vy, 0.0), min(wz, 0.0)
+    if side_right < side_security:
+        vy, wz = max(vy, 0.0), max(wz, 0.0)
+    return vx, vy, wz
+
+
 class AvoidState(str, Enum):
     """States of :class:`StopAndTurn`."""
 
@@ -107,7 +156,13 @@ class AvoidanceConfig:
     ``security`` [m] sonar security distance (paper 0.3); ``turn_angle`` [rad] turned per
     trigger; ``turn_rate`` [rad/s]; ``clear_distance`` [m] walked straight after turning;
     ``forward`` [m/s] speed while clearing; ``max_triggers`` a cap on consecutive triggers
-    before the behaviour reports itself stuck.
+    before the behaviour reports itself stuck. ``clear_margin`` [m]: after a turn, walk on only
+    when both sonars read more than ``security + clear_margin`` (else keep turning), as
+    ``ALNavigation`` does, so the robot does not walk off with the obstacle at the edge of a
+    cone. ``side_security`` [m, from the robot's centre] (beyond the paper; None = sonars
+    only): while the path follower drives, the laser's view of the sides, which the sonar
+    cones (±55°) do not cover, vetoes sidesteps and turns toward a side nearer than this
+    (:func:`side_veto`).
     """
 
     security: float = 0.3
@@ -116,11 +171,19 @@ class AvoidanceConfig:
     clear_distance: float = 0.35
     forward: float = 0.1
     max_triggers: int = 12
+    clear_margin: float = 0.0
+    side_security: float | None = 0.3
 
     def __post_init__(self) -> None:
         for name in ("security", "turn_angle", "turn_rate", "forward"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"AvoidanceConfig.{name}: must be > 0, got {getattr(self, name)}")
+        if not self.clear_margin >= 0:
+            raise ValueError(f"AvoidanceConfig.clear_margin: must be >= 0, got {self.clear_margin}")
+        if self.side_security is not None and not self.side_security > 0:
+            raise ValueError(
+                f"AvoidanceConfig.side_security: must be > 0 or None, got {self.side_security}"
+            )
         if not self.clear_distance >= 0:
             raise ValueError(
                 f"AvoidanceConfig.clear_distance: must be >= 0, got {self.clear_distance}"
@@ -191,9 +254,10 @@ class StopAndTurn:
             self._last_theta = float(X[2])
             if self._turned < c.turn_angle:
                 return (0.0, 0.0, self._turn_sign * c.turn_rate)
-            if self.blocked(sonar_left, sonar_right):
-                # Still blocked: keep turning another turn_angle (counts as a new trigger, so
-                # a robot boxed in reports itself stuck instead of spinning for ever).
+            m = c.clear_margin
+            if self.blocked(sonar_left - m, sonar_right - m):
+                # Not clear by the margin: keep turning another turn_angle (counts as a new
+                # trigger, so a robot boxed in reports itself stuck instead of spinning).
                 self._turned = 0.0
                 self.triggers += 1
                 self.total_triggers += 1

@@ -212,3 +212,22 @@ def test_reflex_in_the_simulator(offset, seed):
     assert world.collisions == 0
     assert beh.total_triggers >= 1
     assert min_seen >= bound, f"sonar saw {min_seen:.3f} m < {bound:.3f} m"
+
+
+def test_side_ranges_see_only_outside_the_sonar_cones():
+    from nao_teach.control.avoidance import side_ranges
+
+    pts = np.array([[0.0, 0.4], [0.5, 0.5], [0.0, -0.25], [1.0, 0.0], [-0.5, -0.01]])
+    left, right = side_ranges(pts)
+    assert left == pytest.approx(0.4)  # the point at 45° is inside the left cone: not counted
+    assert right == pytest.approx(0.25)  # the one straight behind is not a side
+    assert side_ranges(np.zeros((0, 2))) == (np.inf, np.inf)
+
+
+def test_side_veto_stops_motion_toward_a_near_side_only():
+    from nao_teach.control.avoidance import side_veto
+
+    assert side_veto((0.1, 0.05, 0.3), 0.2, 1.0, 0.3) == (0.1, 0.0, 0.0)  # left near
+    assert side_veto((0.1, -0.05, -0.3), 0.2, 1.0, 0.3) == (0.1, -0.05, -0.3)  # away: kept
+    assert side_veto((0.1, -0.05, -0.3), 1.0, 0.2, 0.3) == (0.1, 0.0, 0.0)  # right near
+    assert side_veto((0.1, 0.05, 0.3), 1.0, 1.0, 0.3) == (0.1, 0.05, 0.3)  # both clear
