@@ -303,9 +303,13 @@ class RayFan:
         two_pi = 2.0 * np.pi
         self._ext = np.concatenate([A - two_pi, A, A + two_pi])
         self._beam = np.tile(np.arange(n), 3)  # ray of each entry of _ext
-        self._rows = np.arange(n)
-        for a in (self.angles, self.dx, self.dy, self._ext, self._beam, self._rows):
+        # templates and index ranges sliced or copied at each cast (cheaper than building them)
+        self._iota = np.arange(max(4 * n, 64))
+        self._inf = np.full(n, np.inf)
+        self._none = np.full(n, -1, dtype=np.int64)
+        for a in (self.angles, self.dx, self.dy, self._ext, self._beam, self._iota, self._inf):
             a.flags.writeable = False
+        self._none.flags.writeable = False
 
     def cast(
         self, max_range: float, segments: ArrayLike | None = None, circles: ArrayLike | None = None
@@ -330,12 +334,11 @@ class RayFan:
         m : number of segments
         radii : (k,) circle radii [m]
         """
-        n = self.n
         k = radii.shape[0]
         q = m + k
-        best = np.full(n, np.inf)
+        best = self._inf.copy()
         if q == 0:
-            return best, np.full(n, -1, dtype=np.int64)
+            return best, self._none.copy()
         px, py = points[:, 0], points[:, 1]
         m2 = 2 * m
         eps = 1e-9  # rays exactly through an end point or tangent count as hits
@@ -359,15 +362,22 @@ class RayFan:
             ac = ang[m2:]
             lo[m:] = ac - half - eps
             hi[m:] = ac + half + eps
-        i0 = np.searchsorted(self._ext, lo, "left")
-        cnt = np.searchsorted(self._ext, hi, "right") - i0
-        cs = np.cumsum(cnt)
+        ext = self._ext
+        i0 = ext.searchsorted(lo, "left")
+        cnt = ext.searchsorted(hi, "right")
+        cnt -= i0
+        cs = cnt.cumsum()
         tot = int(cs[-1])
         if tot == 0:
-            return best, np.full(n, -1, dtype=np.int64)
+            return best, self._none.copy()
         # (ray, primitive) pairs, grouped by primitive (segments first)
-        prim = np.repeat(np.arange(q), cnt)
-        beam = self._beam[np.arange(tot) + np.repeat(i0 - (cs - cnt), cnt)]
+        iota = self._iota if tot <= self._iota.shape[0] and q <= self._iota.shape[0] else None
+        if iota is None:
+            iota = np.arange(max(tot, q))
+        prim = iota[:q].repeat(cnt)
+        i0 -= cs
+        i0 += cnt
+        beam = self._beam[iota[:tot] + i0.repeat(cnt)]
         bx, by = self.dx[beam], self.dy[beam]
         t = np.empty(tot)
         ns = int(cs[m - 1]) if m else 0
@@ -391,7 +401,7 @@ class RayFan:
         # nearest per ray; where two primitives tie the lowest index wins, as in ray_cast
         # (assignment with repeated indices keeps the last: hence the reversed order)
         np.minimum.at(best, beam, t)
-        hit = np.full(n, -1, dtype=np.int64)
+        hit = self._none.copy()
         win = (t == best[beam]) & (t < np.inf)
         hit[beam[win][::-1]] = prim[win][::-1]
         far = ~(best <= max_range)

@@ -229,11 +229,15 @@ def laser_rows(
     mm = np.rint(r * 1000.0)  # inf (no hit) fails the length test
     ok = _angle_mask(cfg.min_angle, cfg.max_angle) & (mm >= cfg.min_length_mm)
     ok &= mm <= cfg.max_length_mm
-    idx = np.flatnonzero(ok)  # one scan of the mask, then gathers
-    L = mm[idx]
-    x, y = np.rint(L * _LASER_DXY[:, idx]).astype(np.int64).tolist()  # [mm] in R
-    a = _LASER_ANGLES[idx].tolist()
-    rows = list(map(list, zip(L.astype(np.int64).tolist(), a, x, y, strict=True)))
+    idx = ok.nonzero()[0]  # one scan of the mask, then gathers
+    # length, x, y [mm] as one (3, k) block: one rounding pass, one cast, one tolist
+    V = np.empty((3, idx.shape[0]))
+    L = mm.take(idx, out=V[0])
+    np.multiply(L, _LASER_DXY.take(idx, axis=1), out=V[1:])
+    np.rint(V[1:], out=V[1:])
+    Li, x, y = V.astype(np.int64).tolist()
+    a = _LASER_ANGLES.take(idx).tolist()
+    rows = list(map(list, zip(Li, a, x, y, strict=True)))
     rows.extend(map(list, repeat(_PAD, N_BEAMS - len(rows))))
     return rows
 
