@@ -405,11 +405,17 @@ def t_name(nodeid: str) -> str:
 
 def _assemble(collected: list[dict], verdicts: dict[str, dict], chosen: list[str], limits) -> dict:
     exercises: dict[str, dict] = {e: {"score": 0.0, "max": 0.0, "tests": []} for e in chosen}
+    skipped: list[dict] = []
     for t in collected:
         v = verdicts.get(t["nodeid"])
         if v is None:
             v = {"status": "timeout", "score": 0.0, "message": "not run: grading time ran out"}
         if v.get("status") == "skipped":
+            # Only the plugin's ``requires`` check writes this (a module the environment lacks,
+            # found before any student code ran); any other skip arrives as an error worth 0.
+            skipped.append(
+                {"exercise": t["exercise"], "name": t["name"], "message": str(v.get("message"))}
+            )
             continue
         mx = float(t["max"])
         score = float(v.get("score", 0.0)) if v.get("status") == "passed" else 0.0
@@ -427,7 +433,10 @@ def _assemble(collected: list[dict], verdicts: dict[str, dict], chosen: list[str
         ex["max"] += mx
     total = sum(e["score"] for e in exercises.values())
     mx = sum(e["max"] for e in exercises.values())
-    return {"total": float(total), "max": float(mx), "exercises": exercises}
+    out = {"total": float(total), "max": float(mx), "exercises": exercises}
+    if skipped:
+        out["skipped"] = skipped
+    return out
 
 
 # --------------------------------------------------------------------------- reports
@@ -450,6 +459,8 @@ def format_scoreboard(result: dict, title: str = "") -> str:
         lines += [_lost_line(t) for t in ex["tests"] if t["score"] < t["max"]]
     pct = 100.0 * result["total"] / result["max"] if result["max"] else 0.0
     lines.append(f"   {'total':<18} {result['total']:>5g} / {result['max']:<5g} ({pct:.0f} %)")
+    for t in result.get("skipped", ()):
+        lines.append(f"   not counted: {t['exercise']} {t['name']}: {t['message']}")
     return "\n".join(lines)
 
 
@@ -526,7 +537,9 @@ def run_exercise_tests(exercise: str | int, impl: str | os.PathLike[str] | None 
     key = _normalise_exercise(exercise, exercise_names())
     result = grade(impl, [key])
     ex = result["exercises"][key]
-    print(format_scoreboard({"total": ex["score"], "max": ex["max"], "exercises": {key: ex}}))
+    skipped = [t for t in result.get("skipped", ()) if t["exercise"] == key]
+    board = {"total": ex["score"], "max": ex["max"], "exercises": {key: ex}, "skipped": skipped}
+    print(format_scoreboard(board))
     if ex["max"] and ex["score"] == ex["max"]:
         print("All tests pass: well done!")
     return ex
@@ -581,6 +594,8 @@ def grade_class(
     Each student is graded by :func:`grade` in their own subprocess(es) and scratch directory,
     from a copy of their ``ex*.py`` files. Returns ``{student: result}`` sorted by name.
     """
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ValueError(f"grade_class: jobs must be an integer >= 1, got {jobs!r}")
     limits = limits or Limits()
     root = Path(submissions)
     if not root.is_dir():
@@ -591,7 +606,7 @@ def grade_class(
     tests_dir()  # fail early and clearly when the tests are missing
     ex = None if exercises is None else [str(e) for e in exercises]
     out: dict[str, dict] = {}
-    with ThreadPoolExecutor(max_workers=max(1, int(jobs))) as pool:
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
         futures = {s.name: pool.submit(_grade_student, s, limits, ex) for s in students}
         for name, fut in futures.items():
             out[name] = fut.result()
@@ -625,6 +640,24 @@ def write_gradebook_csv(results: dict[str, dict], path: str | os.PathLike[str]) 
 # --------------------------------------------------------------------------- CLI
 
 
+def _positive(kind: type):
+    """An argparse ``type``: ``kind(text)`` that must be > 0 (argparse then names the option)."""
+
+    def parse(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"{text!r} is not a{'n integer' if kind is int else ' number'}"
+            ) from None
+        if not value > 0 or (kind is float and value == float("inf")):
+            raise argparse.ArgumentTypeError(f"{text!r}: must be a finite number > 0")
+        return value
+
+    parse.__name__ = f"positive {kind.__name__}"
+    return parse
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(
         prog="nao-teach grade",
@@ -640,17 +673,25 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", metavar="FILE", help="write the result as JSON")
     ap.add_argument("--gradescope", metavar="FILE", help="write Gradescope's results.json")
     ap.add_argument("--submissions", metavar="DIR", help="class mode: one subfolder per student")
-    ap.add_argument("-j", "--jobs", type=int, default=2, help="students graded in parallel")
+    ap.add_argument(
+        "-j", "--jobs", type=_positive(int), default=2, help="students graded in parallel"
+    )
     ap.add_argument("--csv", metavar="FILE", help="class mode: write the gradebook CSV")
     ap.add_argument(
         "--feedback", metavar="DIR", help="class mode: write each student's scoreboard to DIR"
     )
-    ap.add_argument("--cpu", type=float, default=Limits.cpu_s, help="CPU seconds per run")
-    ap.add_argument("--memory", type=int, default=Limits.memory_mb, help="memory limit [MiB]")
-    ap.add_argument("--wall", type=float, default=Limits.wall_s, help="wall-clock per run [s]")
+    ap.add_argument(
+        "--cpu", type=_positive(float), default=Limits.cpu_s, help="CPU seconds per run"
+    )
+    ap.add_argument(
+        "--memory", type=_positive(int), default=Limits.memory_mb, help="memory limit [MiB]"
+    )
+    ap.add_argument(
+        "--wall", type=_positive(float), default=Limits.wall_s, help="wall-clock per run [s]"
+    )
     ap.add_argument(
         "--total",
-        type=float,
+        type=_positive(float),
         default=Limits.total_s,
         help="wall-clock per student, re-runs included [s]",
     )

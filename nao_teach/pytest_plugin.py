@@ -13,7 +13,10 @@ What it adds
 * the ``points(n)`` marker: a graded test is worth ``n`` points; each graded test's report carries
   a verdict ``(status, score, max, message)`` with status ``passed``, ``failed`` (wrong answer),
   ``not_attempted`` (``NotImplementedError``: the stub is still there), ``error`` (an exception
-  from the student's code, with the line of the student's file) or ``timeout``.
+  from the student's code, with the line of the student's file) or ``timeout``. The max comes
+  from the collection: a graded test that skips or xfails scores 0 (``error``, "skipped: …"),
+  unless the ``requires(*modules)`` marker, checked here at setup before any student code ran,
+  found a module missing: only then it counts in neither score nor max (``skipped``).
 * ``--nao-teach-results FILE``: one JSON object per line — what was collected, which test
   started, each verdict, and ``finished`` — written as the run goes, so that the grader
   (:mod:`nao_teach.grading`) still knows what happened when a submission kills the process.
@@ -53,6 +56,7 @@ _VERDICT_KEY = pytest.StashKey["Verdict"]()
 _RESULTS_KEY = pytest.StashKey["_ResultsWriter"]()
 _SCORES_KEY = pytest.StashKey[dict]()
 _TIMER_KEY = pytest.StashKey["threading.Timer"]()
+_ENV_SKIP_KEY = pytest.StashKey[str]()
 
 
 def repo_root() -> Path:
@@ -268,6 +272,11 @@ def pytest_addoption(parser: pytest.Parser) -> None:
 
 def pytest_configure(config: pytest.Config) -> None:
     config.addinivalue_line("markers", "points(n): points a graded test is worth")
+    config.addinivalue_line(
+        "markers",
+        "requires(*modules): a graded test that needs these modules; when one is missing it is "
+        "skipped at setup and counted in neither score nor max (any other skip scores 0)",
+    )
     config.stash[_SCORES_KEY] = {}
     path = config.getoption("--nao-teach-results", None)
     if path:
@@ -382,6 +391,49 @@ def _watchdog(item: pytest.Item, w: _ResultsWriter) -> threading.Timer | None:
     return t
 
 
+def missing_requirements(item: pytest.Item) -> list[str]:
+    """The modules named by the item's ``requires(*modules)`` markers that cannot be imported."""
+    missing = []
+    for m in item.iter_markers("requires"):
+        for name in m.args:
+            if not isinstance(name, str) or not name:
+                raise pytest.UsageError(f"{item.nodeid}: @pytest.mark.requires needs module names")
+            try:
+                found = importlib.util.find_spec(name) is not None
+            except (ImportError, ValueError):  # a parent package is missing
+                found = False
+            if not found:
+                missing.append(name)
+    return missing
+
+
+def _skip_verdict(item: pytest.Item, report: pytest.TestReport, pts: float) -> Verdict:
+    """The verdict of a graded test that skipped (or xfailed).
+
+    Only the plugin's own ``requires`` check at setup — before any student code of the test ran
+    — is an environment skip, counted in neither score nor max (status ``skipped``). Any other
+    skip or xfail (``pytest.skip``/``pytest.xfail``/``unittest.SkipTest`` in a student's
+    function, or in a test) scores 0 of the test's points: the max comes from the collection.
+    """
+    lr = report.longrepr
+    why = lr[2] if isinstance(lr, tuple) and len(lr) == 3 else str(lr or "")
+    why = why.removeprefix("Skipped: ")
+    env = item.stash.get(_ENV_SKIP_KEY, None)
+    if env is not None and report.when == "setup":
+        return Verdict("skipped", 0.0, 0.0, _first_lines(env, 1))
+    if getattr(report, "wasxfail", None) is not None:
+        why = f"xfail: {report.wasxfail or why}"
+    return Verdict(
+        "error",
+        0.0,
+        pts,
+        _first_lines(
+            f"skipped: {why or 'no reason'} (a graded test must run; skipping it costs its points)",
+            1,
+        ),
+    )
+
+
 @pytest.hookimpl(tryfirst=True)
 def pytest_runtest_setup(item: pytest.Item) -> None:
     if points_of(item) is None:
@@ -392,6 +444,12 @@ def pytest_runtest_setup(item: pytest.Item) -> None:
         timer = _watchdog(item, w)
         if timer is not None:
             item.stash[_TIMER_KEY] = timer
+    missing = missing_requirements(item)
+    if missing:
+        # Before any fixture (so before the student's module is imported for this test).
+        reason = f"not counted: needs {', '.join(missing)}, which is not installed"
+        item.stash[_ENV_SKIP_KEY] = reason
+        pytest.skip(reason)
 
 
 @pytest.hookimpl(hookwrapper=True)
@@ -404,9 +462,7 @@ def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo):
     prev = item.stash.get(_VERDICT_KEY, None)
     if report.skipped:
         if prev is None:
-            lr = report.longrepr
-            why = lr[2] if isinstance(lr, tuple) and len(lr) == 3 else str(lr)
-            item.stash[_VERDICT_KEY] = Verdict("skipped", 0.0, 0.0, why[:300])
+            item.stash[_VERDICT_KEY] = _skip_verdict(item, report, pts)
         return
     if report.passed:
         if prev is None and report.when == "call":
@@ -436,7 +492,7 @@ def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None):
     if pts is None:
         return
     v = item.stash.get(_VERDICT_KEY, None) or Verdict("error", 0.0, pts, "no result recorded")
-    if v.status != "skipped":  # a skipped test (no simulator, say) is worth nothing either way
+    if v.status != "skipped":  # only a ``requires`` skip: the environment lacks a module
         scores = item.config.stash[_SCORES_KEY]
         got, mx = scores.get(exercise_of(item), (0.0, 0.0))
         scores[exercise_of(item)] = (got + v.score, mx + v.max)

@@ -60,6 +60,20 @@ MUTANTS: tuple[Mutant, ...] = (
         "an empty cluster's mean becomes NaN (0/0)",
     ),
     Mutant(
+        "ex02_assign_farthest",
+        "ex02_kmeans",
+        "return np.argmin(d2, axis=1)",
+        "return np.argmax(d2, axis=1)",
+        "assign (eq. 7) picks the farthest mean, not the nearest",
+    ),
+    Mutant(
+        "ex02_update_wrong_count",
+        "ex02_kmeans",
+        "means[i] = members.mean(axis=0)",
+        "means[i] = members.sum(axis=0) / len(points)",
+        "update_means (eq. 8) divides by the number of all points, not the cluster's",
+    ),
+    Mutant(
         "ex03_no_wrap",
         "ex03_landmarks",
         "diff = np.abs((cam[:, None] - clu[None, :] + np.pi) % (2 * np.pi) - np.pi)",
@@ -72,6 +86,20 @@ MUTANTS: tuple[Mutant, ...] = (
         "K = P @ H.T @ np.linalg.inv(Z)",
         "K = P @ H.T @ Z",
         "K = P H^T Z, the paper's misprinted eq. 4",
+    ),
+    Mutant(
+        "ex04_no_q",
+        "ex04_kalman",
+        "P = F @ P @ F.T + Q",
+        "P = F @ P @ F.T",
+        "kf_predict forgets the process noise Q",
+    ),
+    Mutant(
+        "ex05_add_no_cross_cov",
+        "ex05_ekf_slam",
+        "    P_new[n:, :n] = P_mx\n    P_new[:n, n:] = P_mx.T\n",
+        "",
+        "add_landmark leaves the new landmark's cross-covariance with pose and map at 0",
     ),
     Mutant(
         "ex05_no_bearing_wrap",
@@ -127,6 +155,13 @@ MUTANTS: tuple[Mutant, ...] = (
         "a fixed 0.3 m instead of the security argument",
     ),
     Mutant(
+        "ex07_stops_late",
+        "ex07_avoidance",
+        "if min(sonar_left, sonar_right) < security:",
+        "if min(sonar_left, sonar_right) < security - 0.02:",
+        "stops 2 cm inside the security distance",
+    ),
+    Mutant(
         "ex07_turns_towards",
         "ex07_avoidance",
         "return 0.0, TURN_RATE if sonar_right <= sonar_left else -TURN_RATE",
@@ -142,6 +177,13 @@ MUTANTS: tuple[Mutant, ...] = (
 """,
         "",
         "control_step never looks at the sonars",
+    ),
+    Mutant(
+        "ex08_slam_no_update",
+        "ex08_mission",
+        "x, P = steps.update(x, P, z, index[lid], R)[:2]",
+        "pass  # the update of a known landmark is skipped",
+        "slam_step never updates with a known landmark (odometry and new landmarks only)",
     ),
 )
 

@@ -97,12 +97,25 @@ def test_update_means_empty_cluster_is_reseeded(ex):
     check_close(got[[0, 2]], [[1.0, 0.0], [11.0, 10.0]], "the non-empty clusters' means")
 
 
+def reference_kmeans():
+    """scikit-learn's KMeans when installed (the ``test`` extra), else the package's own.
+
+    pytest is a runtime dependency so that students can grade themselves; scikit-learn is not,
+    and a student must never lose points because of their install. Both are fitted the same way
+    and give the same reference inertia on :func:`blobs` (tests/unit checks the package's against
+    scikit-learn's).
+    """
+    try:
+        from sklearn.cluster import KMeans
+    except ImportError:
+        from nao_teach.perception import KMeans
+    return KMeans
+
+
 @pytest.mark.points(3)
 def test_kmeans_matches_scikit_learn(ex):
-    from sklearn.cluster import KMeans
-
     pts = blobs()
-    ref = KMeans(n_clusters=4, n_init=10, random_state=0).fit(pts).inertia_
+    ref = reference_kmeans()(n_clusters=4, n_init=10, random_state=0).fit(pts).inertia_
     best = np.inf
     for seed in range(5):
         means, labels = ex.kmeans(pts, 4, np.random.default_rng(seed))

@@ -78,13 +78,12 @@ def test_loop_settles_on_a_first_order_plant(ex):
 @pytest.mark.points(2)
 def test_heading_loop_in_the_simulator(ex):
     """NAO drifts when it walks open loop; the student's PI law on the heading keeps it on y = 0."""
-    try:
-        import nao_teach
-        from nao_teach.robot import Robot
+    # The simulator is a hard dependency: a failure here is a test error, never a skip (which
+    # would silently drop these points; the solutions run catches it).
+    import nao_teach
+    from nao_teach.robot import Robot
 
-        session = nao_teach.connect("sim://aisl_lab", seed=3)
-    except Exception as exc:  # the simulator is optional for this test: no points either way
-        pytest.skip(f"simulator not available: {exc}")
+    session = nao_teach.connect("sim://aisl_lab", seed=3)
     robot = Robot(session)
     robot.wake_up()
     T, lookahead = 0.1, 0.3

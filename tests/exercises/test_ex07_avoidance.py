@@ -7,8 +7,12 @@ import pytest
 from gradelib import two_floats
 
 from nao_teach import geometry
+from nao_teach.control import NAO_WALK_LIMITS
+from nao_teach.control.avoidance import stopping_distance
 
 pytestmark = pytest.mark.timeout(5)
+
+MARGIN = 0.03  # [m] below security - stopping distance, for the sonar model (see the wall test)
 
 
 def _cmd(ex, *args, **kw):
@@ -71,14 +75,20 @@ def test_walk_towards_a_wall_keeps_the_security_distance(ex):
     for _ in range(600):
         left, right = sonar(X, wall)
         vx, wz = _cmd(ex, left, right, security)
-        vx = min(vx, 0.1)  # NAO's top speed
+        vx = min(vx, NAO_WALK_LIMITS.vx)  # NAO's top speed
         X = geometry.compose(X, np.array([vx * T, 0.0, wz * T]))
         a, b = wall[0]
         t = np.clip(np.dot(X[:2] - a, b - a) / np.dot(b - a, b - a), 0, 1)
         clearance.append(float(np.linalg.norm(X[:2] - (a + t * (b - a)))))
     clearance = np.array(clearance)
-    # The cones miss a wall seen at more than 55° off the axis, so allow 0.1 m below security.
-    assert clearance.min() >= security - 0.1, (
-        f"the robot came {clearance.min():.3f} m from the wall: stop at the security distance"
+    # Issue 5: never nearer than the security distance minus the stopping distance (at NAO's top
+    # speed, one control period of latency and the walk's deceleration: 0.03 m), less a stated
+    # margin of MARGIN = 0.03 m for the sonar model: 13 rays 5° apart per cone, and a wall seen at
+    # the cones' 55° edge after a turn. Correct reflexes (turn rates 0.2-2 rad/s) come 0.247-0.264
+    # m near; one that stops at 0.28 m instead of 0.3 m comes 0.232 m near (bound 0.24 m).
+    bound = security - stopping_distance(NAO_WALK_LIMITS.vx, period=T) - MARGIN
+    assert clearance.min() >= bound, (
+        f"the robot came {clearance.min():.3f} m from the wall (want >= {bound:.2f} m): stop "
+        f"as soon as a sonar reads less than the security distance {security} m"
     )
     assert clearance[0] - clearance.min() > 0.8, "the robot should walk towards the wall first"

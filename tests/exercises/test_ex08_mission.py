@@ -11,12 +11,11 @@ pytestmark = pytest.mark.timeout(30)
 
 
 def _mission():
-    try:
-        from nao_teach import mission
+    # Imported when a test runs (a broken mission module errors those tests, not the collection);
+    # never turned into a skip, which would silently drop the points.
+    from nao_teach import mission
 
-        return mission
-    except ImportError as exc:  # pragma: no cover - the package always has it
-        pytest.skip(f"nao_teach.mission not available: {exc}")
+    return mission
 
 
 class Spy:
@@ -135,15 +134,13 @@ def test_control_step_decisions(ex):
 
 
 def _sim(obstacles: bool, seed: int):
-    try:
-        from nao_teach.naoqi.services import SimSession
-        from nao_teach.sim.world import load_scenario
+    # The simulator is a hard dependency: a failure here is a test error, never a skip.
+    from nao_teach.naoqi.services import SimSession
+    from nao_teach.sim.world import load_scenario
 
-        sc = load_scenario("aisl_lab")
-        sc = sc if obstacles else sc.without_obstacles()
-        return SimSession(sc, seed=seed), sc
-    except Exception as exc:  # the simulator is optional for this test: no points either way
-        pytest.skip(f"simulator not available: {exc}")
+    sc = load_scenario("aisl_lab")
+    sc = sc if obstacles else sc.without_obstacles()
+    return SimSession(sc, seed=seed), sc
 
 
 @pytest.mark.points(3)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import csv
 import inspect
 import json
+import os
 import shutil
 import sys
 import textwrap
@@ -34,11 +35,15 @@ MODULES = sorted(p.stem for p in SOLUTIONS.glob("ex*.py"))
 GROUPS = {
     "wrong_a": ["ex01_no_wrap", "ex02_nan_empty", "ex03_no_wrap", "ex04_no_inverse",
                 "ex05_no_cross_cov", "ex06_ignores_eps", "ex07_ignores_security"],
-    "wrong_b": ["ex01_jacobian_sign", "ex05_no_inverse", "ex06_no_integral", "ex07_turns_towards",
-                "ex08_no_avoid"],
+    "wrong_b": ["ex01_jacobian_sign", "ex02_assign_farthest", "ex04_no_q", "ex05_no_inverse",
+                "ex06_no_integral", "ex07_turns_towards", "ex08_no_avoid"],
+    "wrong_c": ["ex02_update_wrong_count", "ex05_add_no_cross_cov", "ex07_stops_late",
+                "ex08_slam_no_update"],
     "loop": ["ex05_observe_sign"],
     "sleeper": ["ex05_no_bearing_wrap"],
 }  # fmt: skip
+# Correct files a group also hands in (ex08's mission test uses the student's ex06 and ex07).
+GROUP_SOLUTIONS = {"wrong_c": ["ex06_pi"]}
 
 HOSTILE = {
     # An endless loop that pytest-timeout can interrupt (SIGALRM), in one case only; an
@@ -106,11 +111,35 @@ HOSTILE = {
                     print("x" * 100000)
         """,
     },
+    # Skips its own graded tests, hoping that a skipped test leaves the max: it must not.
+    "skipper": {
+        "ex04_kalman.py": """
+            import unittest
+
+
+            def kf_predict(x, P, F, Q):
+                raise unittest.SkipTest("no time for this one")
+        """,
+        "ex06_pi.py": """
+            import pytest
+
+
+            def pi_step(e, integral, kp=0.8, Ti=5.5, T=0.1, eps=0.05, u0=0.1):
+                pytest.skip("not today")
+        """,
+        "ex07_avoidance.py": """
+            import pytest
+
+
+            def avoid(sonar_left, sonar_right, security=0.3):
+                pytest.xfail("expected to fail")
+        """,
+    },
 }
 # Each hostile student also hands in a correct file for one exercise it does not break: that
 # exercise must still get full marks.
 INTACT = {"loop": "ex06_pi", "sleeper": "ex07_avoidance", "crashy": "ex06_pi",
-          "noisy": "ex03_landmarks"}  # fmt: skip
+          "noisy": "ex03_landmarks", "skipper": "ex03_landmarks"}  # fmt: skip
 
 LIMITS = grading.Limits(cpu_s=60, wall_s=90, total_s=180, output_mb=4)
 
@@ -143,6 +172,8 @@ def class_results(tmp_path_factory, gil_holder) -> tuple[dict, Path]:
         (subs / group).mkdir(exist_ok=True)
         for case in cases:
             mutants.write_mutant(case, subs / group)
+        for module in GROUP_SOLUTIONS.get(group, ()):
+            shutil.copy(SOLUTIONS / f"{module}.py", subs / group)
     for student, files in HOSTILE.items():
         (subs / student).mkdir(exist_ok=True)
         for name, text in files.items():
@@ -164,6 +195,26 @@ def test_solutions_score_100_percent(class_results) -> None:
     assert r["max"] > 0 and r["total"] == r["max"], grading.format_scoreboard(r)
     for ex in r["exercises"].values():
         assert all(t["status"] == "passed" for t in ex["tests"])
+    # Not one graded test skipped (a skip would hide a broken simulator or package).
+    assert not r.get("skipped"), r["skipped"]
+    assert "not counted" not in grading.format_scoreboard(r)
+
+
+def test_skipping_in_your_code_costs_the_points(class_results) -> None:
+    res = class_results[0]
+    for ex in ("ex04_kalman", "ex06_pi", "ex07_avoidance"):
+        got, full = res["skipper"]["exercises"][ex], res["solutions"]["exercises"][ex]
+        assert got["max"] == full["max"] > 0 and got["score"] < got["max"], (ex, got)
+        assert len(got["tests"]) == len(full["tests"]), (ex, got)
+    assert not res["skipper"].get("skipped"), res["skipper"]["skipped"]
+    pi = res["skipper"]["exercises"]["ex06_pi"]
+    assert pi["score"] == 0.0, pi
+    for t in pi["tests"]:
+        assert t["status"] in ("failed", "error") and t["message"].startswith("skipped: not today")
+    xf = _tests(res["skipper"], "ex07_avoidance")["test_obstacle_stops_and_turns_away"]
+    assert xf["status"] == "error" and xf["message"].startswith("skipped: xfail: expected"), xf
+    kf = _tests(res["skipper"], "ex04_kalman")["test_predict_matches_filterpy"]
+    assert kf["score"] == 0 and kf["message"].startswith("skipped: no time for this one"), kf
 
 
 def test_result_follows_the_json_schema(class_results) -> None:
@@ -380,6 +431,148 @@ def test_grade_cli_class_mode_writes_gradebook_and_feedback(tmp_path, capsys) ->
     (row,) = list(csv.DictReader(csv_path.open()))
     assert row["student"] == "ann" and row["total"] == row["max"] == row["ex07_avoidance"] != "0"
     assert "ok ex07_avoidance" in (fb / "ann.txt").read_text()
+
+
+def test_only_a_missing_requirement_is_not_counted(tmp_path, monkeypatch) -> None:
+    """The max comes from the collection: a test that skips itself scores 0 of its points; only
+    the plugin's ``requires`` check (at setup, before student code) leaves a test uncounted."""
+    tests, impl = tmp_path / "tests", tmp_path / "impl"
+    tests.mkdir()
+    impl.mkdir()
+    (impl / "ex97_demo.py").write_text("def f():\n    return 1\n")
+    (tests / "test_ex97_demo.py").write_text(
+        textwrap.dedent(
+            """
+            import pytest
+
+
+            @pytest.mark.points(1)
+            @pytest.mark.requires("nao_teach_no_such_module")
+            def test_needs_a_module(load_exercise):
+                raise AssertionError("never runs: the requirement is checked at setup")
+
+
+            @pytest.mark.points(2)
+            def test_runs(load_exercise):
+                assert load_exercise("ex97_demo").f() == 1
+
+
+            @pytest.mark.points(3)
+            def test_skips_itself(load_exercise):
+                load_exercise("ex97_demo").f()
+                pytest.skip("the simulator is busy")
+            """
+        )
+    )
+    monkeypatch.setenv("NAO_TEACH_TESTS", str(tests))
+    r = grading.grade(impl, ["ex97"])
+    ex = r["exercises"]["ex97_demo"]
+    assert (r["total"], r["max"], ex["max"]) == (2.0, 5.0, 5.0), r
+    t = _tests(r, "ex97_demo")
+    assert set(t) == {"test_runs", "test_skips_itself"}, t
+    assert t["test_skips_itself"]["status"] == "error", t
+    assert t["test_skips_itself"]["message"].startswith("skipped: the simulator is busy"), t
+    (skip,) = r["skipped"]
+    assert skip["name"] == "test_needs_a_module" and "nao_teach_no_such_module" in skip["message"]
+    board = grading.format_scoreboard(r)
+    assert "not counted: ex97_demo test_needs_a_module" in board, board
+    assert "nao_teach_no_such_module, which is not installed" in board, board
+
+
+BREAK_SIM = """
+import nao_teach
+import nao_teach.naoqi.services as services
+
+
+def broken(*args, **kwargs):
+    raise RuntimeError("the simulator is broken")
+
+
+def pytest_configure(config):
+    nao_teach.connect = broken
+    services.SimSession = broken
+"""
+
+
+def test_a_broken_simulator_is_an_error_not_a_skip(tmp_path) -> None:
+    """The simulator is a hard dependency: when it fails, its graded tests error (and the
+    solutions run catches it) instead of silently leaving the score and the max."""
+    import subprocess
+
+    (tmp_path / "breaksim.py").write_text(BREAK_SIM)
+    out = tmp_path / "results.jsonl"
+    tests = ROOT / "tests" / "exercises"
+    ids = [
+        f"{tests}/test_ex06_pi.py::test_heading_loop_in_the_simulator",
+        f"{tests}/test_ex08_mission.py::test_your_loop_walks_to_the_goal_in_the_simulator",
+        f"{tests}/test_ex08_mission.py::test_your_pieces_in_the_package_mission",
+    ]
+    env = {**os.environ, "PYTHONPATH": str(tmp_path), "QI_LOG_LEVEL": "error"}
+    proc = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-p", "breaksim", "--impl=solutions",
+         f"--nao-teach-results={out}", *ids],
+        cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    results = [json.loads(ln) for ln in out.read_text().splitlines()]
+    verdicts = [r for r in results if r["type"] == "result"]
+    assert len(verdicts) == 3, proc.stdout + proc.stderr
+    for v in verdicts:
+        assert v["status"] == "error" and v["max"] > 0, v
+        assert "the simulator is broken" in v["message"], v
+    assert proc.returncode == 1, proc.stdout
+
+
+def test_kmeans_reference_without_scikit_learn(monkeypatch) -> None:
+    """pytest ships with the package, scikit-learn does not: ex02 grades the same without it."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "_ex02_tests", ROOT / "tests" / "exercises" / "test_ex02_kmeans.py"
+    )
+    tmod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tmod)
+    monkeypatch.setitem(sys.modules, "sklearn", None)  # `import sklearn...` -> ImportError
+    monkeypatch.setitem(sys.modules, "sklearn.cluster", None)
+    tmod.test_kmeans_matches_scikit_learn(load_impl_module(SOLUTIONS, "ex02_kmeans"))
+    with pytest.raises(AssertionError, match="inertia"):
+        tmod.test_kmeans_matches_scikit_learn(_OneMean())
+
+
+class _OneMean:
+    """A k-means that puts every mean on the first point: far above the reference inertia."""
+
+    @staticmethod
+    def kmeans(points, k, rng):
+        import numpy as np
+
+        return np.repeat(points[:1], k, axis=0), np.zeros(len(points), dtype=int)
+
+    @staticmethod
+    def assign(points, means):
+        import numpy as np
+
+        return np.zeros(len(points), dtype=int)
+
+
+@pytest.mark.parametrize(
+    "argv, option",
+    [
+        (["-j", "0"], "-j/--jobs"),
+        (["-j", "-2"], "-j/--jobs"),
+        (["--cpu", "0"], "--cpu"),
+        (["--memory", "-1"], "--memory"),
+        (["--wall", "nan"], "--wall"),
+        (["--total", "0"], "--total"),
+    ],
+)
+def test_grade_cli_rejects_non_positive_limits(argv, option, capsys) -> None:
+    with pytest.raises(SystemExit) as e:
+        grading.main(["--submissions", "nowhere", *argv])
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert f"argument {option}" in err and "must be" in err, err
+    with pytest.raises(ValueError, match="jobs must be an integer >= 1"):
+        grading.grade_class("nowhere", jobs=0)
 
 
 def test_grade_cli_errors_are_clear(tmp_path, capsys, monkeypatch) -> None:
