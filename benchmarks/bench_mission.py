@@ -1,7 +1,7 @@
 """The mission's targets over many seeds, and its speed beside real time.
 
 For each seed (20, or 3 with ``quick``), on ``aisl_lab`` (obstacles removed for the runs without
-avoidance) and on the larger ``office``:
+avoidance) and on the larger ``office`` (20 seeds; 10 for its obstacle runs):
 
 * closed loop (EKF-SLAM + PI): fraction of seeds whose true final position is within 0.10 m of
   the goal (goal ≥ 95 %), median goal error beside the open loop's (peer; goal ratio ≥ 3);
@@ -46,7 +46,7 @@ def _length(r) -> float:
     return float(np.sum(np.hypot(*np.diff(r.true_path[:, :2], axis=0).T)))
 
 
-def _targets(name: str, seeds) -> list[Result]:
+def _targets(name: str, seeds, obstacle_seeds=None) -> list[Result]:
     scen = load_scenario(name)
     free = scen.without_obstacles()
     closed = [_run(free, s) for s in seeds]
@@ -97,7 +97,7 @@ def _targets(name: str, seeds) -> list[Result]:
     ]
     if scen.obstacles:
         for av in ("reflex", "vfh"):
-            rs = [_run(scen, s, avoidance=av) for s in seeds]
+            rs = [_run(scen, s, avoidance=av) for s in (obstacle_seeds or seeds)]
             coll = int(sum(r.metrics["collisions"] for r in rs))
             reach = float(np.mean([r.metrics["goal_error_m"] <= 0.10 for r in rs]))
             out.append(
@@ -108,7 +108,7 @@ def _targets(name: str, seeds) -> list[Result]:
                     goal="0",
                     met=coll == 0,
                     note=(
-                        f"path {np.median([_length(r) for r in rs]):.2f} m, "
+                        f"{len(rs)} seeds; path {np.median([_length(r) for r in rs]):.2f} m, "
                         f"time {np.median([r.metrics['duration_s'] for r in rs]):.1f} s, "
                         f"min clearance {min(_clearance(r, scen) for r in rs):.3f} m, "
                         f"goal<=0.10 m in {reach:.0%}"
@@ -121,7 +121,10 @@ def _targets(name: str, seeds) -> list[Result]:
 def run(quick: bool = False) -> list[Result]:
     seeds = range(3) if quick else range(20)
     results = _targets("aisl_lab", seeds)
-    results += _targets("office", range(2) if quick else range(10))
+    # office: 20 seeds for the targets, 10 for the (slower) obstacle runs
+    results += _targets(
+        "office", range(2) if quick else range(20), range(2) if quick else range(10)
+    )
     # Speed: one closed-loop mission, wall time beside the simulated time it covers.
     free = load_scenario("aisl_lab").without_obstacles()
     walls = []

@@ -111,6 +111,9 @@ class MissionConfig:
     objects : perception's object settings; its noise floor (the URG-04LX's ±10 mm / 1 %
         and one beam step) plus the points' scatter make a landmark's R
     max_object_size : laser segments longer than this [m] are walls, not objects
+    shape_residual_in_r : add the squared RMS residual of the points about the landmark's
+        assumed circle to R's range variance (a box taken for a circle is biased by about as
+        much, the same way in every scan)
     camera_bearing_sigma : bearing noise of camera-only measurements [rad]
     camera_range_frac : camera-only range noise as a fraction of the range (no laser head)
     odo_* : odometry noise model (Q), see :func:`odometry_noise`; the defaults are the
@@ -150,6 +153,7 @@ class MissionConfig:
     laser_angle: tuple[float, float] = (-2.09, 2.09)
     objects: ObjectConfig = ObjectConfig()
     max_object_size: float = 0.6
+    shape_residual_in_r: bool = True
     camera_bearing_sigma: float = 0.01
     camera_range_frac: float = 0.05
     odo_frac_xy: float = 0.05
@@ -391,6 +395,7 @@ def perceive(
         ``walls``: straight wall pieces (:func:`wall_directions`, beyond the paper).
     """
     from nao_teach.perception.fusion import FusionConfig, PerceptionConfig, fuse, scan_objects
+    from nao_teach.perception.objects import fit_circle_known_radius
     from nao_teach.perception.scan import Scan, segment
 
     cfg = config or MissionConfig()
@@ -421,7 +426,15 @@ def perceive(
 
         meas, rest = fuse(dets, [o for o in objs if inside(o)], pcfg.fusion, cfg.objects)
         for m in meas:
-            out.append(Measurement(int(m.id), np.array([m.range, m.bearing]), m.cov))
+            R = np.array(m.cov, dtype=float)
+            if cfg.shape_residual_in_r:
+                # A landmark that is not the assumed circle (a box) leaves residuals about the
+                # fitted circle; its centre is off by as much, and that bias repeats scan
+                # after scan, so it enters R's range variance.
+                o = min(objs, key=lambda o: abs(float(wrap_angle(o.bearing - m.bearing))))
+                _, rms = fit_circle_known_radius(o.points, 0.5 * float(mark_size(m.id)))
+                R[0, 0] += rms**2
+            out.append(Measurement(int(m.id), np.array([m.range, m.bearing]), R))
         for o in rest:
             obs.append(o.center)
             radii.append(o.radius if o.radius is not None else 0.5 * _extent(o.points))

@@ -311,3 +311,25 @@ def test_record_scans_gives_one_scan_per_recorded_pose():
     assert sum(len(s) for s in scans) > 100  # the walls are in view
     # Laser points in R: the walls of the room are within the laser's 4 m.
     assert max(float(np.hypot(*s.T).max()) for s in scans if len(s)) <= 4.0 + 1e-6
+
+
+def test_a_box_taken_for_a_circle_gets_a_looser_range_variance():
+    from types import SimpleNamespace
+
+    from nao_teach.geometry import ray_cast
+    from nao_teach.mission import perceive
+
+    angles = (np.arange(44, 726) - 384) * (2 * np.pi / 1024)
+    box = np.array([[[0.93, -0.07], [0.93, 0.07]], [[0.93, 0.07], [1.07, 0.07]]])
+    box = np.concatenate([box, np.array([[[0.93, -0.07], [1.07, -0.07]]])])
+    mark = SimpleNamespace(id=1, bearing=0.0, range=1.0, size_x=0.14)
+    variances = []
+    for walls, circles in [(None, np.array([[1.0, 0.0, 0.07]])), (box, None)]:
+        r, _ = ray_cast(np.zeros(2), angles, 4.0, walls, circles)
+        ok = np.isfinite(r)
+        pts = np.stack([r[ok] * np.cos(angles[ok]), r[ok] * np.sin(angles[ok])], axis=1)
+        (m,) = [m for m in perceive(pts, [mark], lambda i: 0.14).landmarks if m.id == 1]
+        variances.append(m.R[0, 0])
+    assert variances[1] > 1.5 * variances[0]
+    off = perceive(pts, [mark], lambda i: 0.14, MissionConfig(shape_residual_in_r=False))
+    assert [m for m in off.landmarks if m.id == 1][0].R[0, 0] < variances[1]
