@@ -183,7 +183,7 @@ class SimNao:
 
     def is_active(self) -> bool:
         """True while walking (a move_to in progress or a non-zero velocity command)."""
-        return self._target is not None or bool(np.any(self._v_cmd != 0.0))
+        return self._target is not None or bool(self._v_cmd.any())
 
     def odometry(self) -> Array:
         """Believed pose X_WR (3,) — what ``getRobotPosition(True)`` reports (not the truth)."""
@@ -231,7 +231,7 @@ class SimNao:
         # Plain floats: this runs ~50 times per simulated second (speed budget, DESIGN §10).
         if self._target is not None:
             self._v_cmd = self._move_to_command(h)
-        vx_c, vy_c, wz_c = (float(x) for x in self._v_cmd)
+        vx_c, vy_c, wz_c = self._v_cmd.tolist()
         e = self.errors
         moving = vx_c != 0.0 or vy_c != 0.0 or wz_c != 0.0
         if moving:

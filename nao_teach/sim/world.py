@@ -492,6 +492,9 @@ def load_scenario(scenario: str | Path | Mapping | Scenario) -> Scenario:
 # ------------------------------------------------------------------------------------- world
 
 _MISSING = object()  # static_memo's "not computed yet"
+# Body.velocity's setter itself: ``body.velocity = v`` first goes through pymunk's Python-level
+# ``__setattr__`` (a typing mixin), which costs more than the write.
+_set_velocity = pymunk.Body.velocity.fset
 
 
 @dataclass(frozen=True)
@@ -788,7 +791,7 @@ class World:
             if key != last:
                 th = key[0]
                 c, s = math.cos(th), math.sin(th)
-                ctrl.velocity = (c * vx - s * vy, s * vx + c * vy)
+                _set_velocity(ctrl, (c * vx - s * vy, s * vx + c * vy))
                 last = key
             space.step(dt)
             self._steps += 1
