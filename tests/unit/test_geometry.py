@@ -100,3 +100,31 @@ def test_fan_segment_behind_across_pi():
     assert np.array_equal(np.isfinite(r), np.isfinite(r2))
     assert np.allclose(r[np.isfinite(r)], r2[np.isfinite(r2)])
     assert r[0] == pytest.approx(2.0)
+
+
+def test_ray_fan_matches_ray_cast_on_a_laser_fan_with_awkward_primitives():
+    # the URG's 682 uniform beams (not the whole turn): arcs behind the sensor, across ±π,
+    # circles around the origin, a segment on a line through the origin, a zero-length one
+    ang = (np.arange(44, 726) - 384) * (2 * np.pi / 1024)
+    fan = G.RayFan(ang)
+    rng = np.random.default_rng(7)
+    for trial in range(40):
+        segs, circ = _random_world(rng)
+        if trial % 4 == 0:
+            segs[0] = [[0.5, 0.5], [2.0, 2.0]]  # along the ray at 45°: parallel, no hit
+            segs[1] = [[1.0, -1.0], [1.0, -1.0]]  # a point
+            circ[0] = [0.1, 0.0, 0.3]  # the origin inside: never hit
+        r, hit = G.ray_cast([0, 0], ang, 6.0, segs, circ)
+        rf, hf = fan.cast(6.0, segs, circ)
+        assert np.array_equal(np.isfinite(rf), np.isfinite(r))
+        ok = np.isfinite(r)
+        assert np.allclose(rf[ok], r[ok], atol=1e-9)
+        assert np.array_equal(hf, hit)
+        # the stacked-points entry is the same cast
+        pts = np.concatenate([segs[:, 0], segs[:, 1], circ[:, :2]])
+        rp, hp = fan.cast_points(6.0, pts, segs.shape[0], circ[:, 2].copy())
+        assert np.array_equal(rp, rf) and np.array_equal(hp, hf)
+    # nothing to hit, and a fan whose arrays are shared read-only
+    rf, hf = fan.cast(6.0, None, None)
+    assert np.all(np.isinf(rf)) and np.all(hf == -1)
+    assert not fan.dx.flags.writeable

@@ -323,3 +323,25 @@ def test_planned_path_clears_walls_and_landmarks(name):
             ab = b - a
             t = np.clip(np.dot(p - a, ab) / np.dot(ab, ab), 0, 1)
             assert np.hypot(*(p - (a + t * ab))) > ROBOT_RADIUS + 0.05, (i, p)
+
+
+def test_geometry_shared_until_a_movable_obstacle_moves():
+    w = World("aisl_lab")
+    g0 = w.geometry()
+    w.step(0.1)  # nothing touched the obstacle: the same outlines (and derived arrays)
+    assert w.geometry() is g0
+    assert g0.points.shape == (2 * len(g0.segments) + len(g0.circles), 2)
+    assert np.array_equal(g0.points[len(g0.segments) * 2 :], g0.circles[:, :2])
+    assert np.array_equal(g0.heights, np.concatenate([g0.seg_height, g0.circ_height]))
+    ids = [i if k == "landmark" else -1 for k, i in g0.owners]
+    assert g0.landmark_ids.tolist() == ids
+    body = w._movable[0][2]
+    body.position = (body.position.x + 0.05, body.position.y)
+    w.step(0.02)
+    g1 = w.geometry()
+    assert g1 is not g0
+    moved = [j for j, o in enumerate(g1.circ_owner) if o[0] == "obstacle"][0]
+    assert g1.circles[moved, 0] == pytest.approx(g0.circles[moved, 0] + 0.05, abs=1e-3)
+    calls = []
+    assert w.static_memo("k", lambda: calls.append(1) or 42) == 42
+    assert w.static_memo("k", lambda: calls.append(1) or 43) == 42 and calls == [1]
