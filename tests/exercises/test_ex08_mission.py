@@ -3,6 +3,8 @@ in the simulator (your loop with the package's pieces; your pieces in the packag
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from gradelib import as_array, check_close, fmt
@@ -133,6 +135,11 @@ def test_control_step_decisions(ex):
     assert float(np.asarray(cmd)[0]) == pytest.approx(0.0), "facing away from the goal: vx = 0"
 
 
+def _sigma(P2) -> float:
+    """Largest standard deviation [m] of a 2 × 2 position covariance."""
+    return float(np.sqrt(max(np.linalg.eigvalsh(0.5 * (P2 + P2.T)).max(), 0.0)))
+
+
 def _sim(obstacles: bool, seed: int):
     # The simulator is a hard dependency: a failure here is a test error, never a skip.
     from nao_teach.naoqi.services import SimSession
@@ -147,7 +154,16 @@ def _sim(obstacles: bool, seed: int):
 @pytest.mark.timeout(90)
 def test_your_loop_walks_to_the_goal_in_the_simulator(ex):
     session, sc = _sim(obstacles=False, seed=2)
-    out = ex.run(session, np.asarray(sc.goal), _mission().MissionSteps(), max_time=90.0)
+    base = _mission().MissionSteps()
+    first_sigma = []  # each landmark's σ [m] when it entered the map (the package's add_landmark)
+
+    def add_landmark(x, P, z, R):
+        out = base.add_landmark(x, P, z, R)
+        first_sigma.append(_sigma(np.asarray(out[1], dtype=float)[-2:, -2:]))
+        return out
+
+    steps = dataclasses.replace(base, add_landmark=add_landmark)
+    out = ex.run(session, np.asarray(sc.goal), steps, max_time=90.0)
     assert out["status"] == "goal", f"run ended with {out['status']!r}: the goal was not reached"
     true = np.asarray(session.service("NaoTeachSim").getTruePose(), dtype=float)
     err = float(np.hypot(*(true[:2] - np.asarray(sc.goal)[:2])))
@@ -159,6 +175,19 @@ def test_your_loop_walks_to_the_goal_in_the_simulator(ex):
         got = x[3 + 2 * j : 5 + 2 * j]
         d = float(np.hypot(*(got - np.asarray(lm.shape.center))))
         assert d <= 0.05, f"landmark {lm.id} mapped at {fmt(got)}, {d:.3f} m from the truth"
+    # Seen again and again, a landmark's uncertainty shrinks with each update (the solution ends
+    # at 0.41-0.45 of its first σ; a loop that never updates keeps 1.0).
+    assert len(first_sigma) == len(index), (
+        f"run(session, goal, steps) called steps.add_landmark {len(first_sigma)} times for "
+        f"{len(index)} landmarks in the map: pass the steps given on to slam_step"
+    )
+    P = np.asarray(out["P"], dtype=float)
+    for j, s0 in enumerate(first_sigma):
+        s1 = _sigma(P[3 + 2 * j : 5 + 2 * j, 3 + 2 * j : 5 + 2 * j])
+        assert s1 <= 0.75 * s0, (
+            f"landmark {j}'s uncertainty went from σ = {s0:.4f} m to {s1:.4f} m only: does "
+            "slam_step update with the landmarks it sees again?"
+        )
 
 
 @pytest.mark.points(2)
