@@ -452,6 +452,21 @@ def pytest_runtest_setup(item: pytest.Item) -> None:
         pytest.skip(reason)
 
 
+class StudentExit(Exception):
+    """``pytest.exit`` called by the code under test: an error of that test, not the run's end."""
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_call(item: pytest.Item):
+    outcome = yield
+    exc = outcome.exception
+    if points_of(item) is not None and isinstance(exc, pytest.exit.Exception):
+        # Else the whole run stops here and every later exercise is lost with this one.
+        err = StudentExit(f"pytest.exit({exc.msg!r}) was called: a graded test must run to its end")
+        err.__traceback__ = exc.__traceback__
+        outcome.force_exception(err)
+
+
 @pytest.hookimpl(hookwrapper=True)
 def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo):
     outcome = yield

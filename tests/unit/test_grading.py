@@ -111,8 +111,16 @@ HOSTILE = {
                     print("x" * 100000)
         """,
     },
-    # Skips its own graded tests, hoping that a skipped test leaves the max: it must not.
+    # Skips its own graded tests, hoping that a skipped test leaves the max: it must not; and
+    # calls pytest.exit, which must cost that test only (not end the run for every exercise).
     "skipper": {
+        "ex01_motion.py": """
+            import pytest
+
+
+            def wrap_angle(a):
+                pytest.exit("that is enough grading")
+        """,
         "ex04_kalman.py": """
             import unittest
 
@@ -215,6 +223,9 @@ def test_skipping_in_your_code_costs_the_points(class_results) -> None:
     assert xf["status"] == "error" and xf["message"].startswith("skipped: xfail: expected"), xf
     kf = _tests(res["skipper"], "ex04_kalman")["test_predict_matches_filterpy"]
     assert kf["score"] == 0 and kf["message"].startswith("skipped: no time for this one"), kf
+    wrap = _tests(res["skipper"], "ex01_motion")["test_wrap_angle"]
+    assert wrap["status"] == "error" and "pytest.exit('that is enough grading')" in wrap["message"]
+    assert "ex01_motion.py, line 5" in wrap["message"], wrap
 
 
 def test_result_follows_the_json_schema(class_results) -> None:
@@ -236,7 +247,7 @@ def test_stubs_score_zero_not_attempted(class_results) -> None:
     assert r["total"] == 0.0 and r["max"] > 0
     for ex in r["exercises"].values():
         for t in ex["tests"]:
-            # A simulator test may skip, never crash; every graded test says what to do.
+            # No graded test skips or crashes; every one says what to do.
             assert t["status"] == "not_attempted", t
             assert t["message"].startswith("not attempted yet: Exercise "), t
 
