@@ -759,6 +759,8 @@ class World:
         """
         # plain floats (this runs at every control tick): a tuple of 3 finite numbers
         try:
+            if isinstance(v_R, np.ndarray):
+                v_R = v_R.reshape(-1).tolist()  # any shape holding 3 numbers, as before
             vx, vy, wz = (float(x) for x in v_R)
         except (TypeError, ValueError):
             vx = vy = wz = math.nan
