@@ -131,13 +131,15 @@ def side_veto(
     ranges beside the robot (:func:`side_ranges`) [m]. A side nearer than ``side_security``
     gets no sidestep (``vy``) and no turn (``wz``) toward it: the robot walks straight on past
     the obstacle the sonar cones no longer see, instead of the path follower curving it into
-    that obstacle. Forward speed is kept (walking past a thing beside you is safe).
+    that obstacle. Forward speed is kept (walking past a thing beside you is safe), and so is
+    a turn in place (it does not move the body; vetoing it could deadlock the follower).
     """
     vx, vy, wz = (float(v) for v in command)
+    walking = vx > 0.0  # a turn in place does not move the (round) body: never vetoed
     if side_left < side_security:
-        vy, wz = min(vy, 0.0), min(wz, 0.0)
+        vy, wz = min(vy, 0.0), (min(wz, 0.0) if walking else wz)
     if side_right < side_security:
-        vy, wz = max(vy, 0.0), max(wz, 0.0)
+        vy, wz = max(vy, 0.0), (max(wz, 0.0) if walking else wz)
     return vx, vy, wz
 
 

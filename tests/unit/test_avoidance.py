@@ -231,3 +231,4 @@ def test_side_veto_stops_motion_toward_a_near_side_only():
     assert side_veto((0.1, -0.05, -0.3), 0.2, 1.0, 0.3) == (0.1, -0.05, -0.3)  # away: kept
     assert side_veto((0.1, -0.05, -0.3), 1.0, 0.2, 0.3) == (0.1, 0.0, 0.0)  # right near
     assert side_veto((0.1, 0.05, 0.3), 1.0, 1.0, 0.3) == (0.1, 0.05, 0.3)  # both clear
+    assert side_veto((0.0, 0.05, 0.3), 0.2, 1.0, 0.3) == (0.0, 0.0, 0.3)  # turn in place kept
