@@ -540,7 +540,7 @@ class ALMemory(_Service):
         ]
         b = self._b
         if key == LASER_KEY:
-            return [r[:] for r in b.laser_rows()]  # a copy: callers may sort or edit rows
+            return list(map(list.copy, b.laser_rows()))  # a copy: callers may sort or edit rows
         if key in (SONAR_LEFT_KEY, SONAR_RIGHT_KEY):
             left, right = b.sonar_values()
             return left if key == SONAR_LEFT_KEY else right
