@@ -44,6 +44,7 @@ Examples
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
@@ -130,12 +131,19 @@ def pi_step(
     Raises
     ------
     ValueError
-        If ``e`` or ``integral`` is not finite, or ``Ti``/``T`` not > 0, or ``eps`` < 0.
+        If ``e``, ``integral``, ``kp`` or ``u0`` is not finite, ``Ti``/``T`` not > 0, ``eps``
+        < 0, a limit is NaN, or ``u_min > u_max``.
     """
     if not (Ti > 0 and T > 0):
         raise ValueError(f"pi_step: Ti and T must be > 0, got Ti={Ti!r}, T={T!r}")
     if not eps >= 0:
         raise ValueError(f"pi_step: eps must be >= 0, got {eps!r}")
+    # Called every control period: plain math on floats, numpy only for array arguments.
+    if not math.isfinite(kp):
+        raise ValueError(f"pi_step: kp must be finite, got kp={kp!r}")
+    if not (math.isfinite(u0) if isinstance(u0, (int, float)) else np.all(np.isfinite(u0))):
+        raise ValueError(f"pi_step: u0 must be finite, got u0={u0!r}")
+    _check_limits("pi_step", u_min, u_max)
     scalar = np.ndim(e) == 0 and np.ndim(integral) == 0 and np.ndim(u0) == 0
     e_a = np.asarray(e, dtype=float)
     s_prev = np.asarray(integral, dtype=float)
@@ -161,6 +169,21 @@ def pi_step(
     return u, s_new
 
 
+def _check_limits(who: str, u_min, u_max) -> None:
+    """Raise ValueError if a limit is NaN or ``u_min > u_max`` (``None`` = unbounded)."""
+    for name, v in (("u_min", u_min), ("u_max", u_max)):
+        if v is not None and (
+            math.isnan(v) if isinstance(v, (int, float)) else np.any(np.isnan(np.asarray(v)))
+        ):
+            raise ValueError(f"{who}: {name} must not be NaN, got {name}={v!r}")
+    if u_min is not None and u_max is not None:
+        bad = u_min > u_max  # a bool for floats, an array for arrays
+        if bad is True or (bad is not False and np.any(bad)):
+            raise ValueError(
+                f"{who}: u_min must be <= u_max, got u_min={u_min!r} > u_max={u_max!r}"
+            )
+
+
 @dataclass(frozen=True)
 class PIConfig:
     """Settings of one PI axis (paper Table 3 defaults).
@@ -183,8 +206,12 @@ class PIConfig:
             raise ValueError(f"PIConfig: Ti and T must be > 0, got Ti={self.Ti}, T={self.T}")
         if not self.eps >= 0:
             raise ValueError(f"PIConfig: eps must be >= 0, got {self.eps}")
-        if self.u_min is not None and self.u_max is not None and self.u_min > self.u_max:
-            raise ValueError(f"PIConfig: u_min {self.u_min} > u_max {self.u_max}")
+        for name in ("kp", "u0"):
+            if not np.all(np.isfinite(getattr(self, name))):
+                raise ValueError(
+                    f"PIConfig: {name} must be finite, got {name}={getattr(self, name)}"
+                )
+        _check_limits("PIConfig", self.u_min, self.u_max)
 
 
 @dataclass

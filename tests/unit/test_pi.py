@@ -233,3 +233,36 @@ def test_path_follower_beats_open_loop_on_a_drifting_walk():
     assert goal_err_closed < 0.05
     assert max_dev < 0.1
     assert goal_err_open > 3 * goal_err_closed
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"kp": float("nan")}, "kp"),
+        ({"kp": float("inf")}, "kp"),
+        ({"u0": float("nan")}, "u0"),
+        ({"u0": np.array([0.1, float("nan")])}, "u0"),
+        ({"u_min": 1.0, "u_max": 0.0}, "u_min"),
+        ({"u_min": np.array([0.0, 1.0]), "u_max": np.array([1.0, 0.5])}, "u_min"),
+        ({"u_max": float("nan")}, "u_max"),
+    ],
+)
+def test_bad_gain_u0_or_limits_raise_naming_the_parameter(kwargs, name):
+    # Before: NaN kp/u0 gave a silent NaN output and u_min > u_max was clipped without a word.
+    with pytest.raises(ValueError, match=name):
+        pi_step(0.1, 0.0, **kwargs)
+    with pytest.raises(ValueError, match=name):
+        pi_step(0.01, 0.0, **kwargs)  # dead-band branch too
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"kp": float("nan")}, "kp"),
+        ({"u0": float("inf")}, "u0"),
+        ({"u_min": float("nan")}, "u_min"),
+    ],
+)
+def test_pi_config_rejects_non_finite_settings(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        PIConfig(**kwargs)
