@@ -85,6 +85,14 @@ def fast_mode() -> bool:
 # ------------------------------------------------------------------------------ settings
 
 
+def _finite_positive(v) -> bool:
+    """True if ``v`` is a finite real number > 0 (False for NaN, inf, non-numbers)."""
+    try:
+        return bool(math.isfinite(v) and v > 0)
+    except TypeError:
+        return False
+
+
 @dataclass(frozen=True)
 class MissionConfig:
     """Settings of one mission.
@@ -187,10 +195,16 @@ class MissionConfig:
             raise ValueError(
                 f"MissionConfig.avoidance: 'reflex', 'vfh' or 'none', got {self.avoidance!r}"
             )
-        if not self.period > 0:
-            raise ValueError(f"MissionConfig.period: must be > 0 s, got {self.period}")
-        if self.max_time is not None and not self.max_time > 0:
-            raise ValueError(f"MissionConfig.max_time: must be > 0 s, got {self.max_time}")
+        # Finite and > 0: u0 = 0 divided by zero in the default budget, a negative u0 gave a
+        # zero-step run, and an infinite max_time overflowed math.ceil.
+        for name, unit in (("period", " s"), ("u0", " m/s"), ("goal_tolerance", " m")):
+            v = getattr(self, name)
+            if not _finite_positive(v):
+                raise ValueError(f"MissionConfig.{name}: must be finite and > 0{unit}, got {v!r}")
+        if self.max_time is not None and not _finite_positive(self.max_time):
+            raise ValueError(
+                f"MissionConfig.max_time: must be finite and > 0 s (or None), got {self.max_time!r}"
+            )
         if self.max_steps is not None and not self.max_steps > 0:
             raise ValueError(f"MissionConfig.max_steps: must be > 0, got {self.max_steps}")
 
@@ -748,6 +762,11 @@ def run_mission(
     max_time = cfg.max_time if cfg.max_time is not None else 3.0 * length / cfg.u0 + 30.0
     if fast_mode() and cfg.max_time is None:
         max_time = min(max_time, 2.0 * length / cfg.u0 + 20.0)
+    if not math.isfinite(max_time / T):
+        raise ValueError(
+            f"run_mission: the time budget {max_time!r} s / period {T!r} s is not finite "
+            f"(path length {length!r} m, u0 {cfg.u0!r} m/s); set MissionConfig.max_time"
+        )
     max_steps = cfg.max_steps or int(math.ceil(max_time / T))
 
     if robot.has_laser and "ALLaser" in names:

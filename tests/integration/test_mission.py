@@ -114,16 +114,15 @@ def test_mission_runs_to_completion_on_every_shipped_scenario(name):
     assert len(r.landmarks) >= len(scen.landmarks) - 1  # (almost) every landmark mapped
 
 
-def test_unreachable_goal_ends_with_a_clear_report():
-    # The goal sits inside a closed box: no way in. The loop must stop on its budget (or
-    # when boxed in) and say so, never walk for ever.
+def _boxed_goal_scenario():
+    """A 4 m x 2 m room whose goal sits inside a closed box: no way in."""
     box = [
         [[2.6, -0.4], [3.4, -0.4]],
         [[3.4, -0.4], [3.4, 0.4]],
         [[3.4, 0.4], [2.6, 0.4]],
         [[2.6, 0.4], [2.6, -0.4]],
     ]
-    scen = load_scenario(
+    return load_scenario(
         {
             "name": "unreachable",
             "walls": [
@@ -139,6 +138,15 @@ def test_unreachable_goal_ends_with_a_clear_report():
             "goal": [3.0, 0.0, 0.0],
         }
     )
+
+
+#: What run_mission's report says for each way of not arriving (MissionResult.status).
+_NOT_ARRIVED = {"timeout": "not reached within the budget", "stuck": "the goal is unreachable"}
+
+
+def test_unreachable_goal_ends_with_a_clear_report():
+    # The loop must stop on its budget (or when boxed in) and say so, never walk for ever.
+    scen = _boxed_goal_scenario()
     for avoidance in ("reflex", "vfh"):
         r = _run(scen, 0, avoidance=avoidance, max_time=40.0)
         assert r.status in ("timeout", "stuck"), (avoidance, r.status, r.message)
@@ -146,6 +154,41 @@ def test_unreachable_goal_ends_with_a_clear_report():
         assert r.times[-1] <= 41.0
         assert not r.metrics["reached_goal"]
         assert r.metrics["collisions"] == 0
+
+
+def test_unreachable_goal_with_the_default_budget_ends_and_says_why():
+    # No max_time: the default budget (3 x path length / u0 + 30 s) must end the run, and the
+    # report must name the reason explicitly, not just any "not reached".
+    scen = _boxed_goal_scenario()
+    r = _run(scen, 0)
+    assert MissionConfig().max_time is None
+    assert r.status in _NOT_ARRIVED, (r.status, r.message)
+    assert _NOT_ARRIVED[r.status] in r.message, (r.status, r.message)
+    length = float(np.sum(np.hypot(*np.diff(reference_path(scen), axis=0).T)))
+    assert r.times[-1] <= 3.0 * length / 0.1 + 30.0 + 1.0
+    assert not r.metrics["reached_goal"]
+    assert r.metrics["collisions"] == 0
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [
+        ("u0", 0.0),
+        ("u0", -0.1),
+        ("u0", float("nan")),
+        ("goal_tolerance", 0.0),
+        ("goal_tolerance", float("inf")),
+        ("max_time", float("inf")),
+        ("max_time", float("nan")),
+        ("period", float("inf")),
+        ("period", float("nan")),
+        ("period", "0.1"),
+    ],
+)
+def test_non_finite_or_non_positive_setting_names_the_field(field, value):
+    # Before: u0=0 divided by zero, u0<0 ran zero steps, max_time=inf overflowed math.ceil.
+    with pytest.raises(ValueError, match=rf"MissionConfig\.{field}: .*{value!r}"):
+        MissionConfig(**{field: value})
 
 
 def test_bad_config_is_a_clear_error():
