@@ -194,11 +194,24 @@ def _min_clearance(r) -> float:
     return best
 
 
+def _seed(text: str) -> int:
+    """argparse type of ``--seed``: a non-negative integer (numpy's seeds cannot be negative)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {value}")
+    return value
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="nao-teach demo", description=__doc__.splitlines()[0])
     ap.add_argument("--scenario", default="aisl_lab", help="shipped name or a JSON file")
     ap.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
-    ap.add_argument("--seed", type=int, default=0, help="seed of the simulation (default 0)")
+    ap.add_argument(
+        "--seed", type=_seed, default=0, help="seed of the simulation, >= 0 (default 0)"
+    )
     ap.add_argument(
         "--avoidance",
         choices=("vfh", "reflex"),

@@ -186,3 +186,15 @@ def test_bad_scenario_gives_the_message_and_no_traceback(tmp_path):
     )
     assert missing.returncode != 0 and "no_such_room" in missing.stderr
     assert "Traceback" not in missing.stderr
+
+
+@pytest.mark.parametrize("seed", ["-1", "abc", "1.5"])
+def test_bad_seed_is_an_argparse_error_naming_seed(seed, capsys, tmp_path):
+    # Before: --seed -1 reached numpy and printed "expected non-negative integer" without
+    # saying which argument; now argparse rejects it before any run (exit status 2).
+    with pytest.raises(SystemExit) as exc:
+        main(["--seed", seed, "--out", str(tmp_path / "o"), "--no-compare"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "--seed" in err and seed in err and "non-negative integer" in err
+    assert not (tmp_path / "o").exists()
