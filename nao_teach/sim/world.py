@@ -46,6 +46,7 @@ __all__ = [
     "WALL_HEIGHT",
     "DEFAULT_LANDMARK_HEIGHT",
     "DEFAULT_OBSTACLE_HEIGHT",
+    "MAX_STEP_DURATION",
     "ScenarioError",
     "Shape",
     "Landmark",
@@ -100,6 +101,10 @@ _G = 9.81
 _ROBOT_TYPE = 1  # pymunk collision type of the robot shape
 _ROBOT_CATEGORY = 0b1  # shape-filter category of the robot (so ray queries can skip it)
 _SHAPES = ("circle", "box")
+
+
+#: Most simulated time [s] one :meth:`World.step` call advances (step longer spans in chunks).
+MAX_STEP_DURATION = 3600.0
 
 
 class ScenarioError(ValueError):
@@ -413,6 +418,22 @@ def _parse(d: Any, src: str) -> Scenario:
                 f"robot footprint (radius {ROBOT_RADIUS} m) at {start[:2].tolist()} "
                 f"overlaps walls[{i}]",
             )
+    if len(walls_arr):
+        # A point outside the walls' bounding box can never be reached: say so now rather than
+        # let the mission walk into a wall until its budget runs out.
+        lo, hi = walls_arr.reshape(-1, 2).min(axis=0), walls_arr.reshape(-1, 2).max(axis=0)
+        points = [("robot.start", start[:2]), ("goal", goal[:2])]
+        points += [
+            (f"waypoints[{k}]", p) for k, p in enumerate([] if waypoints is None else waypoints)
+        ]
+        for where, p in points:
+            if np.any(p < lo - 1e-9) or np.any(p > hi + 1e-9):
+                raise _fail(
+                    src,
+                    where,
+                    f"{np.asarray(p).tolist()} is outside the walls' bounding box "
+                    f"x [{lo[0]:g}, {hi[0]:g}], y [{lo[1]:g}, {hi[1]:g}] m",
+                )
     for arr in (walls_arr, start, goal) + (() if waypoints is None else (waypoints,)):
         arr.flags.writeable = False
     return Scenario(
@@ -772,10 +793,25 @@ class World:
         """Advance the simulation by ``duration`` [s] in fixed steps of :attr:`dt`.
 
         A remainder shorter than ``dt`` is carried over to the next call, so many short calls
-        add up exactly.
+        add up exactly. One call advances at most :data:`MAX_STEP_DURATION` (3600 s of
+        simulated time, 180 000 physics steps at the default ``dt``): a longer span is almost
+        always a unit slip (ms for s) and would block for minutes, so step it in smaller
+        chunks (a loop of calls) instead.
+
+        Raises
+        ------
+        ValueError
+            If ``duration`` is not a finite number >= 0, or exceeds :data:`MAX_STEP_DURATION`.
         """
         if not (_is_num(duration) and duration >= 0):
-            raise ValueError(f"World.step: duration must be >= 0 s, got {duration!r}")
+            raise ValueError(
+                f"World.step: duration must be a finite number >= 0 s, got {duration!r}"
+            )
+        if duration > MAX_STEP_DURATION:
+            raise ValueError(
+                f"World.step: duration {duration!r} s exceeds {MAX_STEP_DURATION:g} s of "
+                "simulated time in one call; step in smaller chunks (a loop of calls)"
+            )
         self._acc += float(duration)
         n = int(math.floor(self._acc / self.dt + 1e-9))
         self._acc -= n * self.dt
@@ -817,8 +853,22 @@ class World:
         return np.array([c * vx + s * vy, -s * vx + c * vy, b.angular_velocity])
 
     def set_true_pose(self, X_WR: Any) -> None:
-        """Teleport the robot (tests, resets); velocities are zeroed."""
-        x, y, th = (float(v) for v in np.asarray(X_WR, dtype=float).reshape(3))
+        """Teleport the robot (tests, resets); velocities are zeroed.
+
+        Raises
+        ------
+        ValueError
+            If ``X_WR`` is not 3 finite numbers ``[x, y, theta]`` (NaN would go into pymunk).
+        """
+        try:
+            x, y, th = (float(v) for v in np.asarray(X_WR, dtype=float).reshape(3))
+        except (TypeError, ValueError):
+            x = y = th = math.nan
+        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(th)):
+            raise ValueError(
+                f"World.set_true_pose: pose X_WR must be 3 finite numbers [x, y, theta], "
+                f"got {X_WR!r}"
+            )
         for b in (self.robot_body, self.control_body):
             b.position, b.angle = (x, y), th
             b.velocity, b.angular_velocity = (0.0, 0.0), 0.0

@@ -13,6 +13,7 @@ import pytest
 from nao_teach.sim import sensors as S
 from nao_teach.sim.world import (
     LANDMARK_PALETTE,
+    MAX_STEP_DURATION,
     OBSTACLE_PALETTE,
     ROBOT_RADIUS,
     Scenario,
@@ -131,6 +132,28 @@ def test_bad_start_inside_object_or_wall(tmp_path):
     assert "goal" in msg and "obstacles[1]" in msg
 
 
+@pytest.mark.parametrize(
+    ("mutate", "field"),
+    [
+        (lambda d: d.update(goal=[5.0, 0.0, 0.0]), "goal"),
+        (lambda d: d.update(goal=[3.0, -1.5, 0.0]), "goal"),
+        (lambda d: d["robot"].update(start=[-0.5, 0.0, 0.0]), "robot.start"),
+        (lambda d: d.update(waypoints=[[1.0, 0.5], [2.0, 1.2]]), "waypoints[1]"),
+    ],
+)
+def test_bad_point_outside_the_walls_names_file_and_field(tmp_path, mutate, field):
+    # Before: accepted, and the mission then walked until its budget ran out.
+    msg = _bad(tmp_path, mutate)
+    assert "bad.json" in msg and f"{field}:" in msg and "outside the walls" in msg
+
+
+def test_points_outside_are_fine_without_walls():
+    d = copy.deepcopy(BASE)
+    d["walls"] = []
+    d["goal"] = [5.0, 0.0, 0.0]
+    assert load_scenario(d).goal[0] == 5.0
+
+
 def test_bad_duplicate_landmark_ids(tmp_path):
     def dup(d):
         d["landmarks"].append({"id": 1, "shape": "circle", "center": [3.0, 0.6], "radius": 0.05})
@@ -241,6 +264,35 @@ def test_world_step_time_and_remainder():
     assert w.time == pytest.approx(0.22)
     with pytest.raises(ValueError, match="duration"):
         w.step(-1.0)
+
+
+@pytest.mark.parametrize("duration", [float("nan"), float("inf"), -1e-3, "1"])
+def test_world_step_rejects_non_finite_or_negative_duration(duration):
+    w = World("aisl_lab_no_obstacle")
+    with pytest.raises(ValueError, match=r"duration must be a finite number >= 0"):
+        w.step(duration)
+    assert w.time == 0.0
+
+
+def test_world_step_too_long_says_to_step_in_chunks():
+    # Before: step(1e9) ran 5e10 physics steps (a hang).
+    w = World("aisl_lab_no_obstacle")
+    with pytest.raises(ValueError, match="smaller chunks"):
+        w.step(MAX_STEP_DURATION * 1.001)
+    assert w.time == 0.0
+    w.step(0.5)  # the world is still usable
+    assert w.time == pytest.approx(0.5)
+
+
+@pytest.mark.parametrize(
+    "pose", [[math.nan, 0.0, 0.0], [1.0, math.inf, 0.0], [1.0, 0.0, -math.inf], [1.0, 2.0], "x"]
+)
+def test_set_true_pose_rejects_non_finite_or_malformed_pose(pose):
+    w = World("aisl_lab_no_obstacle")
+    before = w.true_pose()
+    with pytest.raises(ValueError, match=r"set_true_pose: pose X_WR must be 3 finite numbers"):
+        w.set_true_pose(pose)
+    np.testing.assert_array_equal(w.true_pose(), before)  # nothing reached pymunk
     with pytest.raises(ValueError, match="dt"):
         World("aisl_lab", dt=0.0)
 
