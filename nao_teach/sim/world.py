@@ -472,8 +472,9 @@ def load_scenario(scenario: str | Path | Mapping | Scenario) -> Scenario:
     ------
     ScenarioError
         naming the file and the field (missing/mistyped field, non-positive radius or size,
-        unknown shape, duplicate landmark id, start inside an object, JSON syntax error with
-        its line and column, unknown name or missing file).
+        unknown shape, duplicate landmark id, start inside an object, start/goal/waypoint
+        outside the walls' bounding box when there are walls, JSON syntax error with its line
+        and column, unknown name or missing file).
     """
     if isinstance(scenario, Scenario):
         return scenario
