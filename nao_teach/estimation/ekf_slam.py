@@ -179,12 +179,16 @@ def jacobians_odometry(pose: ArrayLike, delta_R: ArrayLike) -> tuple[Array, Arra
     return F_x, F_u
 
 
-def _predict_robot_block(x: Array, P: Array, pose_new: Array, F_x: Array, Q_W: Array):
-    """P ← F P Fᵀ + Q with F = blockdiag(F_x, I): only the robot rows/columns change (eq. 2)."""
+def _predict_robot_block(
+    x: Array, P: Array, pose_new: Array, f02: float, f12: float, Q_W: Array
+) -> tuple[Array, Array]:
+    """P ← F P Fᵀ + Q with F = blockdiag(F_x, I): only the robot rows/columns change (eq. 2).
+
+    Both motion models have ``F_x = I`` plus ``f02``, ``f12`` in column 2 (the heading's effect on
+    x and y), so ``F P Fᵀ`` is two row and two column axpys.
+    """
     x_new = x.copy()
     x_new[:3] = pose_new
-    # F_x = I + [f02, f12] in column 2: F P Fᵀ is two row and two column axpys
-    f02, f12 = float(F_x[0, 2]), float(F_x[1, 2])
     f = np.array([f02, f12])
     P_new = P.copy()
     P_new[:2] += f[:, None] * P[2]  # rows: F P
@@ -219,20 +223,10 @@ def _predict_odometry_core(x: Array, P: Array, delta_R: Array, Q: Array) -> tupl
     # the same as jacobians_odometry / motion_odometry, in scalars (this runs every step)
     th = float(x[2])
     c, s = math.cos(th), math.sin(th)
-    x_new = x.copy()
-    x_new[0] += c * dx - s * dy
-    x_new[1] += s * dx + c * dy
-    x_new[2] = _wrap(th + dth)
+    pose_new = np.array([x[0] + c * dx - s * dy, x[1] + s * dx + c * dy, _wrap(th + dth)])
     f02, f12 = -s * dx - c * dy, c * dx - s * dy  # F_x = I + these in column 2
     F_u = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    Q_W = F_u @ Q @ F_u.T
-    f = np.array([f02, f12])
-    P_new = P.copy()
-    P_new[:2] += f[:, None] * P[2]  # rows: F P
-    P_new[:, :2] += P_new[:, 2:3] * f  # columns: (F P) Fᵀ
-    Prr = P_new[:3, :3] + Q_W
-    P_new[:3, :3] = 0.5 * (Prr + Prr.T)  # summation order differs by a rounding between sides
-    return x_new, P_new
+    return _predict_robot_block(x, P, pose_new, f02, f12, F_u @ Q @ F_u.T)
 
 
 def _sinc_cosc(a: float) -> tuple[float, float, float, float]:
@@ -295,7 +289,8 @@ def predict_velocity(
     delta, V_R = arc_increment(v, w, dt)
     F_x, F_u = jacobians_odometry(x[:3], delta)
     V = F_u @ V_R
-    return _predict_robot_block(x, P, motion_odometry(x[:3], delta), F_x, V @ M @ V.T)
+    pose_new = motion_odometry(x[:3], delta)
+    return _predict_robot_block(x, P, pose_new, float(F_x[0, 2]), float(F_x[1, 2]), V @ M @ V.T)
 
 
 class ArcPreintegrator:
