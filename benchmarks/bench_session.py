@@ -18,10 +18,10 @@ import json
 import os
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 from nao_teach.bench import Result, median_time
+from nao_teach.naoqi.server import spawn_server
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -107,31 +107,6 @@ def _walk(duration: float, reps: int) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def _start_server() -> tuple[subprocess.Popen, str]:
-    import select
-
-    env = dict(os.environ, QI_LOG_LEVEL="error", MPLBACKEND="Agg")
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "nao_teach.cli", "serve", "--port", "0", "--seed", "0"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        cwd=REPO,
-        env=env,
-    )
-    deadline = time.monotonic() + 30
-    while time.monotonic() < deadline:
-        if proc.poll() is not None:
-            raise RuntimeError(f"nao-teach serve exited: {proc.stderr.read()}")
-        ready, _, _ = select.select([proc.stdout], [], [], 0.2)
-        if ready:
-            line = proc.stdout.readline().strip()
-            if line.startswith("listening on "):
-                return proc, line.split()[-1]
-    proc.kill()
-    raise RuntimeError("nao-teach serve did not start within 30 s")
-
-
 def _laser(quick: bool) -> list[Result]:
     try:
         import qi
@@ -139,7 +114,7 @@ def _laser(quick: bool) -> list[Result]:
         return [Result(name="laser getData over loopback", value=float("nan"), note="no qi")]
     import nao_teach
 
-    proc, url = _start_server()
+    proc, url = spawn_server("--seed", "0", cwd=REPO)
     try:
         raw = qi.Session()
         raw.connect(url)

@@ -24,11 +24,16 @@ stops within 2 s on SIGINT or SIGTERM.
 from __future__ import annotations
 
 import argparse
+import math
 import os
+import re
+import select
 import signal
+import subprocess
 import sys
 import threading
 import time
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from nao_teach.naoqi.services import (
@@ -37,7 +42,7 @@ from nao_teach.naoqi.services import (
     make_services,
 )
 
-__all__ = ["SimServer", "main", "TYPED"]
+__all__ = ["SimServer", "main", "spawn_server", "TYPED"]
 
 #: (service, method) -> (return signature, parameter signatures) for typed bindings
 TYPED: dict[tuple[str, str], tuple[str, list[str]]] = {
@@ -195,6 +200,183 @@ class SimServer:
             t.start()
             t.join(timeout / 2)
             self.session = None
+
+
+#: what ``nao-teach serve`` prints once it accepts calls (its first and only stdout line)
+_READY_LINE = re.compile(r"listening on (tcp://\S+:(\d+))")
+
+
+def spawn_server(
+    *args: str,
+    port: int = 0,
+    ready_timeout: float = 30.0,
+    cwd: str | os.PathLike | None = None,
+    env: Mapping[str, str] | None = None,
+    command: Sequence[str] | None = None,
+) -> tuple[subprocess.Popen, str]:
+    """Start ``nao-teach serve`` as a subprocess and wait until it accepts calls.
+
+    Runs ``python -m nao_teach.cli serve --port PORT ARGS`` (this interpreter) and waits for
+    its ``listening on tcp://HOST:PORT`` line. The caller owns the returned process: stop it
+    with ``proc.terminate()`` (the server exits within 2 s) or ``proc.kill()``. Needs no libqi
+    in *this* process (the child imports it). POSIX only (``select`` on a pipe).
+
+    Parameters
+    ----------
+    *args : str
+        More ``serve`` options, e.g. ``"--speed", "10", "--seed", "0"``.
+    port : int
+        Port to listen on, 0..65535; 0 (default) lets the server pick a free one (no race
+        with other processes, unlike choosing a free port first).
+    ready_timeout : float
+        Seconds to wait for the line, > 0.
+    cwd : path, optional
+        Working directory of the child (default: this process's).
+    env : mapping, optional
+        Environment of the child (default: this process's); ``QI_LOG_LEVEL=error`` and
+        ``MPLBACKEND=Agg`` are added unless it sets them.
+    command : sequence of str, optional
+        The program and its leading arguments, instead of ``python -m nao_teach.cli serve``
+        (for tests of this helper); ``--port PORT ARGS`` follow it.
+
+    Returns
+    -------
+    proc : subprocess.Popen
+        The running server; ``proc.stdout`` and ``proc.stderr`` are text pipes (the first
+        stdout line consumed).
+    url : str
+        ``tcp://HOST:PORT`` as the server printed it (the bound port when ``port`` is 0).
+
+    Raises
+    ------
+    ValueError
+        If ``port`` or ``ready_timeout`` is out of range.
+    RuntimeError
+        If the server exits before its line (the message holds its exit code and stderr),
+        prints another first line, or prints no line within ``ready_timeout`` s. The child is
+        killed on every failure (also on ``KeyboardInterrupt``), so nothing is left running.
+    """
+    if isinstance(port, bool) or not isinstance(port, int) or not 0 <= port <= 65535:
+        raise ValueError(f"spawn_server: port must be an int in 0..65535, got {port!r}")
+    if not (
+        isinstance(ready_timeout, (int, float))
+        and not isinstance(ready_timeout, bool)
+        and math.isfinite(ready_timeout)
+        and ready_timeout > 0
+    ):
+        raise ValueError(f"spawn_server: ready_timeout must be > 0 s, got {ready_timeout!r}")
+    prog = (
+        list(command) if command is not None else [sys.executable, "-m", "nao_teach.cli", "serve"]
+    )
+    argv = [*prog, "--port", str(port), *map(str, args)]
+    child_env = dict(os.environ if env is None else env)
+    child_env.setdefault("QI_LOG_LEVEL", "error")
+    child_env.setdefault("MPLBACKEND", "Agg")
+    # how the messages name the child
+    what = " ".join(["nao-teach serve", *argv[len(prog) :]] if command is None else argv)
+    proc = subprocess.Popen(
+        argv,
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        cwd=cwd,
+        env=child_env,
+        text=True,
+    )
+    try:
+        line = _first_line(proc, ready_timeout, what)
+        m = _READY_LINE.fullmatch(line)
+        if m is None or (port and int(m.group(2)) != port):
+            expected = f"tcp://HOST:{port}" if port else "tcp://HOST:PORT"
+            raise RuntimeError(
+                f"{what}: expected 'listening on {expected}' as its first line, got {line!r}"
+                f"{_stderr_tail(proc)}"
+            )
+    except BaseException:
+        _kill(proc)
+        raise
+    return proc, m.group(1)
+
+
+def _first_line(proc: subprocess.Popen, timeout: float, what: str) -> str:
+    """The child's first stdout line (without the newline), read without ever blocking.
+
+    One byte per ``os.read`` after ``select`` says it is there: a partial line can never block
+    the wait, and nothing past the line is taken from ``proc.stdout``'s own buffer.
+    """
+    assert proc.stdout is not None
+    fd = proc.stdout.fileno()
+    deadline = time.monotonic() + timeout
+    buf = bytearray()
+    while True:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            got = f" (got only {buf.decode(errors='replace')!r})" if buf else ""
+            raise RuntimeError(
+                f"{what}: no 'listening on tcp://HOST:PORT' line within {timeout:g} s{got}; "
+                "killed it"
+            )
+        ready, _, _ = select.select([fd], [], [], min(left, 0.2))
+        if not ready:
+            if proc.poll() is not None:
+                raise RuntimeError(_early_exit(proc, what))
+            continue
+        b = os.read(fd, 1)
+        if not b:  # stdout closed: the child is exiting
+            try:
+                proc.wait(min(max(deadline - time.monotonic(), 0.1), 5.0))
+            except subprocess.TimeoutExpired:
+                raise RuntimeError(
+                    f"{what}: closed its stdout without a 'listening on' line; killed it"
+                ) from None
+            raise RuntimeError(_early_exit(proc, what))
+        if b == b"\n":
+            return buf.decode(errors="replace").strip()
+        buf += b
+
+
+def _early_exit(proc: subprocess.Popen, what: str) -> str:
+    err = _read_stderr(proc)
+    return (
+        f"{what}: exited early with code {proc.returncode} before listening"
+        f"{': ' + err if err else ' (no stderr)'}"
+    )
+
+
+def _stderr_tail(proc: subprocess.Popen) -> str:
+    _kill(proc)
+    err = _read_stderr(proc)
+    return f"; its stderr: {err}" if err else ""
+
+
+def _read_stderr(proc: subprocess.Popen, timeout: float = 2.0, keep: int = 2000) -> str:
+    """The last ``keep`` characters of a finished child's stderr, waiting at most ``timeout`` s.
+
+    Bounded, because a grandchild may still hold the pipe open after the child died.
+    """
+    if proc.stderr is None:
+        return ""
+    fd = proc.stderr.fileno()
+    deadline = time.monotonic() + timeout
+    chunks: list[bytes] = []
+    while (left := deadline - time.monotonic()) > 0:
+        ready, _, _ = select.select([fd], [], [], left)
+        if not ready:
+            break
+        b = os.read(fd, 65536)
+        if not b:
+            break
+        chunks.append(b)
+    return b"".join(chunks).decode(errors="replace").strip()[-keep:]
+
+
+def _kill(proc: subprocess.Popen) -> None:
+    if proc.poll() is None:
+        proc.kill()
+    try:
+        proc.wait(5)
+    except subprocess.TimeoutExpired:  # pragma: no cover - a kill that did not take
+        pass
 
 
 def main(argv: list[str] | None = None) -> int:

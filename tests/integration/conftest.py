@@ -7,16 +7,15 @@ did.  Tests that need libqi skip when it is not installed.
 from __future__ import annotations
 
 import os
-import select
 import signal
 import socket
 import subprocess
-import sys
-import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
 import pytest
+
+from nao_teach.naoqi.server import spawn_server
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -53,35 +52,9 @@ class Server:
 
 
 def start_server(*args: str, ready_timeout: float = 30.0) -> Server:
-    """Start ``python -m nao_teach.cli serve --port <free> ARGS`` and wait for its line."""
-    port = free_port()
-    env = dict(os.environ, QI_LOG_LEVEL="error", MPLBACKEND="Agg")
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "nao_teach.cli", "serve", "--port", str(port), *args],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        cwd=REPO,
-        env=env,
-        text=True,
-    )
-    deadline = time.monotonic() + ready_timeout
-    line = ""
-    try:
-        while time.monotonic() < deadline:
-            if proc.poll() is not None:
-                raise RuntimeError(f"nao-teach serve exited early: {proc.stderr.read()}")
-            ready, _, _ = select.select([proc.stdout], [], [], 0.2)
-            if ready:
-                line = proc.stdout.readline().strip()
-                break
-        expected = f"listening on tcp://127.0.0.1:{port}"
-        if line != expected:
-            raise RuntimeError(f"nao-teach serve: expected {expected!r}, got {line!r}")
-    except BaseException:
-        proc.kill()
-        proc.wait(5)
-        raise
-    return Server(proc=proc, url=f"tcp://127.0.0.1:{port}", port=port)
+    """Start ``nao-teach serve --port <free> ARGS`` (:func:`spawn_server`) and wait for its line."""
+    proc, url = spawn_server(*args, port=free_port(), ready_timeout=ready_timeout, cwd=REPO)
+    return Server(proc=proc, url=url, port=int(url.rsplit(":", 1)[1]))
 
 
 @pytest.fixture(name="free_port")
