@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 
 from nao_teach.geometry import compose, wrap_angle
 
-from .world import World
+from .world import World, _is_num, _real
 
 __all__ = ["WalkLimits", "WalkErrorModel", "SimNao"]
 
@@ -132,6 +132,10 @@ class SimNao:
         self.limits = limits or WalkLimits()
         self.errors = errors if errors is not None else WalkErrorModel()
         self.rng = rng if rng is not None else world.rng
+        if not (_is_num(control_dt) and control_dt > 0):
+            raise ValueError(
+                f"SimNao: control_dt must be a finite number > 0 s, got {control_dt!r}"
+            )
         self.control_dt = float(control_dt)
         e = self.errors
         # Systematic errors of this robot on this floor, drawn once (see module doc).
@@ -200,9 +204,14 @@ class SimNao:
     # ------------------------------------------------------------------------------ stepping
 
     def step(self, dt: float) -> None:
-        """Advance robot and world by ``dt`` [s] in control ticks of at most ``control_dt``."""
-        if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt >= 0):
-            raise ValueError(f"SimNao.step: dt must be >= 0 s, got {dt!r}")
+        """Advance robot and world by ``dt`` [s] in control ticks of at most ``control_dt``.
+
+        ``dt`` is a real number (``int``, ``float``, a numpy integer/floating scalar); a bool,
+        a string, NaN, ±inf or a negative value is a ``ValueError``.
+        """
+        if not (_is_num(dt) and dt >= 0):
+            raise ValueError(f"SimNao.step: dt must be a finite number >= 0 s, got {dt!r}")
+        dt = float(dt)
         n = max(1, math.ceil(dt / self.control_dt - 1e-9)) if dt > 0 else 0
         h = dt / n if n else 0.0
         for _ in range(n):
@@ -268,10 +277,11 @@ _ZERO6 = (0.0,) * 6
 
 
 def _finite3(name: str, a: Any, b: Any, c: Any) -> Array:
-    try:
-        v = np.array([float(a), float(b), float(c)])
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: need three numbers, got {(a, b, c)!r}") from None
+    """Three finite real numbers (Python or numpy scalars; not bools or strings) as a (3,)."""
+    vals = [_real(a), _real(b), _real(c)]
+    if None in vals:
+        raise ValueError(f"{name}: need three numbers, got {(a, b, c)!r}")
+    v = np.array(vals)
     if not np.all(np.isfinite(v)):
         raise ValueError(f"{name}: arguments must be finite, got {v.tolist()}")
     return v

@@ -26,6 +26,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import numbers
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -259,8 +260,45 @@ class Scenario:
 # --------------------------------------------------------------------------------- parsing
 
 
+def _real(v: Any) -> float | None:
+    """``v`` as a float if it is a real number, else None; NaN and ±inf pass (checked by callers).
+
+    Real: anything :class:`numbers.Real` -- ``int``, ``float``, numpy integers and floatings,
+    ``Fraction`` -- or a 0-d numpy array of an integer/floating dtype. Not real: ``bool`` (a
+    Python ``int``; numpy's ``bool_`` is no ``numbers.Real``), strings, sequences. An int too
+    large for a float becomes ±inf, so it fails the finiteness checks instead of raising
+    ``OverflowError``.
+    """
+    if isinstance(v, np.ndarray) and v.ndim == 0 and v.dtype.kind in "iuf":
+        v = v.item()
+    if isinstance(v, bool) or not isinstance(v, numbers.Real):
+        return None
+    try:
+        return float(v)
+    except OverflowError:
+        return math.inf if v > 0 else -math.inf
+
+
 def _is_num(v: Any) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+    """True for one finite real number (see :func:`_real`)."""
+    f = _real(v)
+    return f is not None and math.isfinite(f)
+
+
+def _real3(v: Any) -> tuple[float, float, float] | None:
+    """Three real numbers as floats (NaN/inf pass), or None: an array of any shape holding 3
+    integers/floats, or a list/tuple of 3 real numbers (see :func:`_real`)."""
+    if isinstance(v, np.ndarray):
+        if v.size != 3 or v.dtype.kind not in "iuf":
+            return None
+        a, b, c = v.reshape(3).tolist()
+        return float(a), float(b), float(c)
+    if not isinstance(v, (list, tuple)) or len(v) != 3:
+        return None
+    a, b, c = (_real(x) for x in v)
+    if a is None or b is None or c is None:
+        return None
+    return a, b, c
 
 
 def _fail(src: str, where: str, msg: str) -> ScenarioError:
@@ -611,7 +649,7 @@ class World:
     MOVED_THRESHOLD = 0.01
 
     def __init__(self, scenario: Any, *, dt: float = 0.02, seed: int | None = None) -> None:
-        if not (isinstance(dt, (int, float)) and 0 < dt <= 0.1):
+        if not (_is_num(dt) and 0 < dt <= 0.1):
             raise ValueError(f"World: dt must be in (0, 0.1] s, got {dt!r}")
         self.scenario = load_scenario(scenario)
         self.dt = float(dt)
@@ -779,13 +817,9 @@ class World:
         This is the velocity after the walking-error model (see :mod:`nao_teach.sim.nao`); it is
         held until changed. Static objects stop the robot; movable ones are pushed.
         """
-        # plain floats (this runs at every control tick): a tuple of 3 finite numbers
-        try:
-            if isinstance(v_R, np.ndarray):
-                v_R = v_R.reshape(-1).tolist()  # any shape holding 3 numbers, as before
-            vx, vy, wz = (float(x) for x in v_R)
-        except (TypeError, ValueError):
-            vx = vy = wz = math.nan
+        # plain floats (this runs at every control tick): 3 finite real numbers, or an array of
+        # any shape holding them
+        vx, vy, wz = _real3(v_R) or (math.nan,) * 3
         if not (math.isfinite(vx) and math.isfinite(vy) and math.isfinite(wz)):
             raise ValueError(f"World.set_body_velocity: need 3 finite numbers, got {v_R!r}")
         self._v_R = (vx, vy, wz)
@@ -799,10 +833,16 @@ class World:
         always a unit slip (ms for s) and would block for minutes, so step it in smaller
         chunks (a loop of calls) instead.
 
+        Parameters
+        ----------
+        duration : real number
+            Seconds to advance: ``int``, ``float`` or a numpy integer/floating scalar.
+
         Raises
         ------
         ValueError
-            If ``duration`` is not a finite number >= 0, or exceeds :data:`MAX_STEP_DURATION`.
+            If ``duration`` is not a finite real number >= 0 (a ``bool`` or a string is not),
+            or exceeds :data:`MAX_STEP_DURATION`.
         """
         if not (_is_num(duration) and duration >= 0):
             raise ValueError(
@@ -856,15 +896,19 @@ class World:
     def set_true_pose(self, X_WR: Any) -> None:
         """Teleport the robot (tests, resets); velocities are zeroed.
 
+        Parameters
+        ----------
+        X_WR : (3,) array_like
+            ``[x, y, theta]`` [m, m, rad]: an integer/floating array of any shape holding 3
+            values, or a list/tuple of 3 real numbers (Python or numpy scalars).
+
         Raises
         ------
         ValueError
-            If ``X_WR`` is not 3 finite numbers ``[x, y, theta]`` (NaN would go into pymunk).
+            If ``X_WR`` is not 3 finite real numbers ``[x, y, theta]`` (NaN would go into
+            pymunk; bools and strings are not numbers here).
         """
-        try:
-            x, y, th = (float(v) for v in np.asarray(X_WR, dtype=float).reshape(3))
-        except (TypeError, ValueError):
-            x = y = th = math.nan
+        x, y, th = _real3(X_WR) or (math.nan,) * 3
         if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(th)):
             raise ValueError(
                 f"World.set_true_pose: pose X_WR must be 3 finite numbers [x, y, theta], "

@@ -155,3 +155,77 @@ def test_step_splits_long_steps_into_control_ticks():
     with pytest.raises(ValueError, match="dt"):
         n1.step(-0.1)
     assert math.isclose(w1.time, w2.time)
+
+
+# ---------------------------------------------------------------- numbers: numpy scalars in
+
+
+def _pair():
+    a, b = World("aisl_lab_no_obstacle", seed=3), World("aisl_lab_no_obstacle", seed=3)
+    return (a, SimNao(a)), (b, SimNao(b))
+
+
+@pytest.mark.parametrize(
+    "dt", [np.int64(2), np.float32(2.0), np.array(2.0)], ids=lambda d: type(d).__name__
+)
+def test_step_accepts_numpy_scalars(dt):
+    # Before: SimNao.step(np.int64(2)) / np.float32 were refused ("dt must be >= 0 s").
+    (w1, n1), (w2, n2) = _pair()
+    for n in (n1, n2):
+        n.move(np.float32(0.05), np.int64(0), np.float64(0.1))
+    n1.step(dt)
+    n2.step(2.0)
+    assert w1.time == w2.time == pytest.approx(2.0)
+    np.testing.assert_array_equal(w1.true_pose(), w2.true_pose())
+    np.testing.assert_array_equal(n1.odometry(), n2.odometry())
+
+
+@pytest.mark.parametrize(
+    "dt", [True, np.bool_(True), np.float64("nan"), np.inf, np.int64(-1), "0.1", [0.1]]
+)
+def test_step_rejects_bools_non_finite_negative_and_strings(dt):
+    # Before: step(True) walked 1 s (a bool is a Python int).
+    w = World("aisl_lab_no_obstacle")
+    nao = SimNao(w)
+    with pytest.raises(ValueError, match=r"SimNao.step: dt must be a finite number >= 0 s"):
+        nao.step(dt)
+    assert w.time == 0.0
+
+
+def test_move_commands_take_numpy_scalars_like_floats():
+    (w1, n1), (w2, n2) = _pair()
+    n1.move_to(np.int64(1), np.float32(0.25), np.float64(0.5))
+    n2.move_to(1.0, 0.25, 0.5)
+    np.testing.assert_array_equal(n1.target(), n2.target())
+    n1.move_toward(np.float32(0.5), np.int64(0), np.float64(-0.5))
+    n2.move_toward(0.5, 0.0, -0.5)
+    np.testing.assert_array_equal(n1.velocity(), n2.velocity())
+
+
+@pytest.mark.parametrize("bad", [True, "0.1", np.array([0.1])], ids=["bool", "str", "1-array"])
+def test_move_commands_reject_bools_and_strings(bad):
+    # Before: float(True) and float("0.1") went through as 1.0 and 0.1.
+    nao = SimNao(World("aisl_lab_no_obstacle"))
+    for call in (nao.move, nao.move_to, nao.move_toward):
+        with pytest.raises(ValueError, match=rf"SimNao.{call.__name__}: need three numbers"):
+            call(bad, 0.0, 0.0)
+    assert not nao.is_active()
+    with pytest.raises(ValueError, match=r"SimNao.move: arguments must be finite"):
+        nao.move(np.float32("nan"), 0.0, 0.0)
+
+
+@pytest.mark.parametrize("control_dt", [0, -0.1, np.float64("nan"), True, "0.1"])
+def test_control_dt_must_be_a_positive_number(control_dt):
+    # Before: control_dt=0 was a ZeroDivisionError at the first step, NaN a ValueError from ceil.
+    with pytest.raises(ValueError, match=r"SimNao: control_dt must be a finite number > 0 s"):
+        SimNao(World("aisl_lab_no_obstacle"), control_dt=control_dt)
+
+
+def test_control_dt_accepts_a_numpy_scalar():
+    (w1, _), (w2, _) = _pair()
+    n1, n2 = SimNao(w1, control_dt=np.int64(1)), SimNao(w2, control_dt=1.0)
+    assert n1.control_dt == 1.0 and type(n1.control_dt) is float
+    for n in (n1, n2):
+        n.move(0.1, 0.0, 0.2)
+        n.step(3.0)  # three 1 s ticks in both
+    np.testing.assert_array_equal(n1.odometry(), n2.odometry())

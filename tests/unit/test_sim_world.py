@@ -274,6 +274,37 @@ def test_world_step_rejects_non_finite_or_negative_duration(duration):
     assert w.time == 0.0
 
 
+@pytest.mark.parametrize(
+    "duration",
+    [np.int64(1), np.int32(1), np.uint8(1), np.float32(1.0), np.float64(1.0), np.array(1.0), 1],
+    ids=lambda d: type(d).__name__,
+)
+def test_world_step_accepts_any_real_number(duration):
+    # Before: np.int64(1), np.float32(1) and 0-d arrays were refused as "not a finite number".
+    w, ref = World("aisl_lab_no_obstacle"), World("aisl_lab_no_obstacle")
+    for x in (w, ref):
+        x.set_body_velocity([0.1, 0.0, 0.2])
+    w.step(duration)
+    ref.step(1.0)
+    assert w.time == ref.time == pytest.approx(1.0)  # 50 steps of 0.02 s, as a float 1.0
+    np.testing.assert_array_equal(w.true_pose(), ref.true_pose())
+    assert type(w.time) is float
+
+
+@pytest.mark.parametrize(
+    "duration",
+    [True, np.bool_(True), np.float32("nan"), np.float64("inf"), np.int64(-1), 10**400, [1.0]],
+    ids=lambda d: type(d).__name__ + repr(d)[:12],
+)
+def test_world_step_still_rejects_bools_non_finite_negative_and_huge(duration):
+    w = World("aisl_lab_no_obstacle")
+    with pytest.raises(ValueError, match=r"World.step: duration must be a finite number >= 0"):
+        w.step(duration)
+    with pytest.raises(ValueError, match="smaller chunks"):
+        w.step(np.int64(int(MAX_STEP_DURATION) + 1))  # numpy ints meet the same limit
+    assert w.time == 0.0
+
+
 def test_world_step_too_long_says_to_step_in_chunks():
     # Before: step(1e9) ran 5e10 physics steps (a hang).
     w = World("aisl_lab_no_obstacle")
@@ -295,6 +326,65 @@ def test_set_true_pose_rejects_non_finite_or_malformed_pose(pose):
     np.testing.assert_array_equal(w.true_pose(), before)  # nothing reached pymunk
     with pytest.raises(ValueError, match="dt"):
         World("aisl_lab", dt=0.0)
+
+
+@pytest.mark.parametrize(
+    "pose",
+    [
+        [np.int64(1), np.int64(0), np.int64(0)],
+        (np.float32(1.0), 0, np.float64(0.0)),
+        np.array([1, 0, 0], dtype=np.int64),
+        np.array([[1.0], [0.0], [0.0]], dtype=np.float32),
+        [np.array(1.0), 0.0, 0],
+    ],
+    ids=["np.int64", "mixed-scalars", "int-array", "float32-(3,1)", "0-d-array"],
+)
+def test_set_true_pose_accepts_real_numbers(pose):
+    w = World("aisl_lab_no_obstacle")
+    w.set_true_pose(pose)
+    np.testing.assert_array_equal(w.true_pose(), [1.0, 0.0, 0.0])
+
+
+@pytest.mark.parametrize(
+    "pose",
+    [["1", "0", "0"], [True, 0.0, 0.0], np.array([True, False, False]), [np.int64(10**18)] * 2],
+    ids=["strings", "bool", "bool-array", "two"],
+)
+def test_set_true_pose_rejects_strings_and_bools(pose):
+    # Before: ["1", "0", "0"] and [True, 0, 0] were converted silently (np.asarray(dtype=float)).
+    w = World("aisl_lab_no_obstacle")
+    with pytest.raises(ValueError, match=r"set_true_pose: pose X_WR must be 3 finite numbers"):
+        w.set_true_pose(pose)
+    np.testing.assert_array_equal(w.true_pose(), w.scenario.start)
+
+
+def test_set_body_velocity_takes_numpy_scalars_and_rejects_bools_and_strings():
+    w, ref = World("aisl_lab_no_obstacle"), World("aisl_lab_no_obstacle")
+    w.set_body_velocity((np.float32(0.125), np.int64(0), np.float64(0.25)))
+    ref.set_body_velocity([0.125, 0.0, 0.25])
+    w.step(1.0)
+    ref.step(1.0)
+    np.testing.assert_allclose(w.true_pose(), ref.true_pose(), atol=1e-12)
+    for bad in ([True, 0.0, 0.0], ["0.1", "0", "0"], np.array(["1", "2", "3"])):
+        with pytest.raises(ValueError, match="set_body_velocity: need 3 finite numbers"):
+            w.set_body_velocity(bad)
+
+
+@pytest.mark.parametrize(
+    ("dt", "n"), [(np.float32(0.0625), 16), (np.float64(0.02), 50), (np.array(0.04), 25)]
+)
+def test_world_dt_accepts_numpy_scalars(dt, n):
+    # (0.0625 is exact in float32: a float32 0.05 is 0.0500000007 s, so 1 s would be 19 steps)
+    w = World("aisl_lab_no_obstacle", dt=dt)
+    assert w.dt == float(dt) and type(w.dt) is float
+    w.step(1.0)
+    assert w._steps == n and w.time == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("dt", [True, np.float64("nan"), "0.02", np.int64(0)])
+def test_world_dt_rejects_bools_nan_strings_and_zero(dt):
+    with pytest.raises(ValueError, match=r"World: dt must be in \(0, 0.1\] s"):
+        World("aisl_lab_no_obstacle", dt=dt)
 
 
 def test_true_pose_follows_body_velocity():
