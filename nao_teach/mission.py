@@ -60,7 +60,10 @@ __all__ = [
     "Measurement",
     "Perception",
     "perceive",
+    "known_radius_measurement",
     "odometry_noise",
+    "walk_bias_jacobian",
+    "walk_bias_prior",
     "reference_path",
     "run_mission",
     "fast_mode",
@@ -116,31 +119,53 @@ class MissionConfig:
         ±120°. Paper Table 3's 20–1500 mm over ±90° (:data:`PAPER_LASER`) also runs, but in
         aisl_lab the second landmark is then first ranged only after the pose has drifted,
         and the map inherits that drift
-    objects : perception's object settings; its noise floor (the URG-04LX's ±10 mm / 1 %
-        and one beam step) plus the points' scatter make a landmark's R
+    objects : perception's object settings. A landmark's R is the least-squares covariance
+        of its known-radius centre fit (:func:`known_radius_measurement`) plus this config's
+        noise floor: by default 1 mm, 0.1 % and 0.5 mrad, what is left after the fit in the
+        simulator, whose URG errors are independent from beam to beam. A real URG-04LX errs
+        by surface (colour, incidence) too, the same way on all the beams of one object: on
+        a robot use the spec as the floor, ``ObjectConfig()`` (±10 mm / 1 %, one beam step)
+    laser_sigma : the beams' range noise std ``(σ_min [m], σ_rel)``: ``max(σ_min, σ_rel r)``,
+        the URG-04LX's ±10 mm / ±1 % read as ±2σ (the simulator's ``LaserConfig``)
     max_object_size : laser segments longer than this [m] are walls, not objects
-    shape_residual_in_r : add the squared RMS residual of the points about the landmark's
-        assumed circle to R's range variance (a box taken for a circle is biased by about as
-        much, the same way in every scan)
+    shape_residual_in_r : add the residual of the points about the landmark's assumed circle,
+        beyond the beams' noise, to R as a position variance (a box taken for a circle is
+        biased by about as much, the same way in every scan; see
+        :func:`known_radius_measurement`)
     camera_bearing_sigma : bearing noise of camera-only measurements [rad]
     camera_range_frac : camera-only range noise as a fraction of the range (no laser head)
     odo_* : odometry noise model (Q), see :func:`odometry_noise`; the defaults are the
         simulator's walking errors (``WalkErrorModel``): stride scale 5 % (sideways creep
-        4 %/m, odometry 1 %), turn scale 5 %, heading drift 0.12 rad/m, slip 0.008 m/√s and
-        0.01 rad/√s times √(0.1 s)
+        4 %/m, odometry 1 %), turn scale 5 %, heading drift 0.12 rad/m; the slip per 0.1 s
+        period as measured on the simulated walk, 2.2 mm and 2.9 mrad (the model's
+        0.008 m/√s and 0.01 rad/√s give 2.5 mm and 3.2 mrad at the velocity, and the
+        physics' drive constraint smooths a little of it away; ``tests/integration/
+        test_mission_noise.py`` measures it)
     pose_sigma0 : initial pose standard deviations [m, m, rad]
     gate_prob : χ² gate of landmark updates (2 dof)
     confirm_sightings : camera + laser sightings (mutually within ``confirm_distance``) before
         a landmark enters the map, so one bad sighting cannot poison it
     track_unlabelled : also update with laser objects the camera did not label, when they fall
         unambiguously in the gate of a mapped landmark (the laser sees 180°, the camera 61°)
-    calibrate_odometry, calibration_prior_m : learn the walk's systematic error per metre
-        while two landmarks fix the pose (:class:`OdometryCalibration`)
+    walk_bias_states : beyond the paper (on by default): the walk's systematic errors are
+        constant for one robot, so they are estimated as states of the filter (an augmented
+        EKF, :func:`walk_bias_jacobian`) with 1σ priors ``odo_frac_xy`` (stride scale),
+        ``odo_lateral_per_m`` (sideways creep), ``odo_theta_per_m`` (heading drift) and
+        ``odo_frac_theta`` (turn scale); Q keeps only the white part
+        (``odometry_noise(..., bias_states=True)``). Treated as white noise instead, a
+        constant drift accumulates linearly with the distance while its variance grows only
+        linearly too, and the filter turns over-confident
+    odo_lateral_per_m : prior 1σ of the sideways creep per metre walked [m/m]
+    odo_white_frac : relative white noise of an odometry increment with ``walk_bias_states``
+    calibrate_odometry, calibration_prior_m : without ``walk_bias_states``: learn the walk's
+        systematic error per metre while two landmarks fix the pose
+        (:class:`OdometryCalibration`, a regression outside the filter)
     wall_heading, wall_directions, sigma_wall : beyond the paper: the direction of a straight
         wall seen by the laser updates the heading, given the room's wall directions (mod π;
         default: those of the scenario's walls). With a single landmark in view the heading is
         not observable and the walk's systematic curve drives the estimate off; a wall of known
-        direction pins it. ``sigma_wall`` [rad] is that measurement's noise
+        direction pins it. ``sigma_wall`` [rad] is that measurement's noise (measured on
+        the simulator: 1.95 mrad rms, white, unbiased)
     vfh_way_halfwidth, vfh_hold_steps, vfh_lookahead : VFH mode takes over when a sector
         within ±``vfh_way_halfwidth`` [rad] of the follower's way is blocked, keeps it for
         ``vfh_hold_steps`` periods after, and aims at the path ``vfh_lookahead`` [m] ahead
@@ -159,25 +184,29 @@ class MissionConfig:
     landmark_ids: tuple[int, ...] | None = None
     laser_range_mm: tuple[int, int] = (20, 4000)
     laser_angle: tuple[float, float] = (-2.09, 2.09)
-    objects: ObjectConfig = ObjectConfig()
+    objects: ObjectConfig = ObjectConfig(sigma_r_min=0.001, sigma_r_rel=0.001, sigma_phi=0.0005)
     max_object_size: float = 0.6
     shape_residual_in_r: bool = True
+    laser_sigma: tuple[float, float] = (0.005, 0.005)
     camera_bearing_sigma: float = 0.01
     camera_range_frac: float = 0.05
     odo_frac_xy: float = 0.05
     odo_frac_theta: float = 0.05
     odo_theta_per_m: float = 0.12
-    odo_xy_per_step: float = 0.0025
-    odo_theta_per_step: float = 0.0032
+    odo_xy_per_step: float = 0.0022
+    odo_theta_per_step: float = 0.0029
     pose_sigma0: tuple[float, float, float] = (1e-3, 1e-3, 1e-3)
     gate_prob: float = 0.999
     confirm_sightings: int = 2
     confirm_distance: float = 0.1
     track_unlabelled: bool = True
+    walk_bias_states: bool = True
+    odo_lateral_per_m: float = 0.04
+    odo_white_frac: float = 0.01
     calibrate_odometry: bool = True
     wall_heading: bool = True
     wall_directions: tuple[float, ...] | None = None
-    sigma_wall: float = 0.01
+    sigma_wall: float = 0.002
     calibration_prior_m: float = 0.3
     vfh_way_halfwidth: float = 0.15
     vfh_hold_steps: int = 15
@@ -212,11 +241,18 @@ class MissionConfig:
 @dataclass(frozen=True)
 class Measurement:
     """A landmark measurement in R: ``id`` (None: not labelled by the camera), ``z = [r, φ]``
-    [m, rad] and its covariance ``R`` (2, 2)."""
+    [m, rad] and its covariance ``R`` (2, 2).
+
+    ``points`` (n, 2) [m, R], optional: the laser points of an unlabelled object. Its centre
+    is a free circle fit (or the centroid), which noise biases toward the robot; once the
+    tracker has matched it to a mapped landmark it refits them with that landmark's known
+    radius (:func:`known_radius_measurement`).
+    """
 
     id: int | None
     z: Array
     R: Array
+    points: Array | None = None
 
 
 @dataclass(frozen=True)
@@ -306,6 +342,10 @@ class MissionResult:
     nees: Array | None = None
     min_clearance: float = float("inf")
     metrics: dict = field(default_factory=dict)
+    #: the estimated walk biases at the end (``MissionConfig.walk_bias_states``,
+    #: :data:`WALK_BIAS_NAMES`) and their covariance (4, 4), or None
+    walk_bias: Array | None = None
+    walk_bias_cov: Array | None = None
 
     @property
     def reached_goal(self) -> bool:
@@ -335,7 +375,7 @@ def reference_path(scenario) -> Array:
     return np.array(pts)
 
 
-def odometry_noise(delta_R, config: MissionConfig) -> Array:
+def odometry_noise(delta_R, config: MissionConfig, *, bias_states: bool = False) -> Array:
     """Process noise Q (3, 3) of one odometry increment ``delta_R = [dx, dy, dθ]`` in R (eq. 2).
 
     The error sources of a NAO's walk (those of ``nao_teach.sim.nao.WalkErrorModel``), each
@@ -348,21 +388,55 @@ def odometry_noise(delta_R, config: MissionConfig) -> Array:
         σ_xy² = (frac_xy · d)² + xy_per_step²
         σ_θ²  = (frac_θ · dθ)² + (θ_per_m · d)² + θ_per_step²
 
-    The systematic parts are constant for one robot, which an EKF can only treat as white
-    noise per increment; the online calibration (:class:`OdometryCalibration`) removes most
-    of them. Standing still, Q is zero (the feet do not slip).
+    The systematic parts are constant for one robot; a plain EKF can only treat them as
+    white noise per increment. With ``bias_states=True`` they are states of the filter
+    instead (:func:`walk_bias_jacobian`), and Q is the white part alone: the slip plus the
+    odometry's own relative noise ``odo_white_frac`` on each component. Standing still, Q is
+    zero (the feet do not slip).
     """
     d = float(np.hypot(delta_R[0], delta_R[1]))
     dth = abs(float(delta_R[2]))
     c = config
     moving = d > 1e-6 or dth > 1e-6
-    var_xy = (c.odo_frac_xy * d) ** 2 + (c.odo_xy_per_step**2 if moving else 0.0)
+    frac_xy, frac_th, th_per_m = (
+        (c.odo_white_frac, c.odo_white_frac, 0.0)
+        if bias_states
+        else (c.odo_frac_xy, c.odo_frac_theta, c.odo_theta_per_m)
+    )
+    var_xy = (frac_xy * d) ** 2 + (c.odo_xy_per_step**2 if moving else 0.0)
     var_th = (
-        (c.odo_frac_theta * dth) ** 2
-        + (c.odo_theta_per_m * d) ** 2
-        + (c.odo_theta_per_step**2 if moving else 0.0)
+        (frac_th * dth) ** 2 + (th_per_m * d) ** 2 + (c.odo_theta_per_step**2 if moving else 0.0)
     )
     return np.diag([var_xy, var_xy, var_th]) + 1e-12 * np.eye(3)
+
+
+#: the walk-bias states: stride scale [-], sideways creep [m/m], heading drift [rad/m], turn
+#: scale [-]; in the state right after the pose, as two pseudo-landmark slots (index 0 and 1),
+#: so every landmark function that takes a ``3 + 2L`` state handles them unchanged.
+WALK_BIAS_NAMES = ("stride_scale", "lateral_per_m", "heading_per_m", "turn_scale")
+
+
+def walk_bias_prior(config: MissionConfig) -> Array:
+    """1σ priors (4,) of the walk-bias states (:data:`WALK_BIAS_NAMES`)."""
+    c = config
+    return np.array([c.odo_frac_xy, c.odo_lateral_per_m, c.odo_theta_per_m, c.odo_frac_theta])
+
+
+def walk_bias_jacobian(delta_R) -> Array:
+    """``B = ∂δ_true/∂b`` (3, 4): how the walk biases ``b`` change an increment in R.
+
+    A NAO's true increment is the odometry's ``δ = [dx, dy, dθ]`` with each stride scaled,
+    a creep sideways and a drift in heading per metre walked ``d = ‖(dx, dy)‖``, and each turn
+    scaled (the error sources of ``nao_teach.sim.nao.WalkErrorModel``)::
+
+        δ_true ≈ δ + B b,  B = [[dx, 0, 0, 0 ], [dy, d, 0, 0 ], [0, 0, d, dθ]]
+
+    to first order. The pose after the step, ``X ⊕ (δ + B b)``, then depends on ``b`` through
+    ``F_u B`` (eq. 2's input Jacobian times B).
+    """
+    dx, dy, dth = (float(v) for v in np.asarray(delta_R, dtype=float)[:3])
+    d = math.hypot(dx, dy)
+    return np.array([[dx, 0.0, 0.0, 0.0], [dy, d, 0.0, 0.0], [0.0, 0.0, d, dth]])
 
 
 def _detections(marks) -> list:
@@ -409,7 +483,6 @@ def perceive(
         ``walls``: straight wall pieces (:func:`wall_directions`, beyond the paper).
     """
     from nao_teach.perception.fusion import FusionConfig, PerceptionConfig, fuse, scan_objects
-    from nao_teach.perception.objects import fit_circle_known_radius
     from nao_teach.perception.scan import Scan, segment
 
     cfg = config or MissionConfig()
@@ -440,19 +513,13 @@ def perceive(
 
         meas, rest = fuse(dets, [o for o in objs if inside(o)], pcfg.fusion, cfg.objects)
         for m in meas:
-            R = np.array(m.cov, dtype=float)
-            if cfg.shape_residual_in_r:
-                # A landmark that is not the assumed circle (a box) leaves residuals about the
-                # fitted circle; its centre is off by as much, and that bias repeats scan
-                # after scan, so it enters R's range variance.
-                o = min(objs, key=lambda o: abs(float(wrap_angle(o.bearing - m.bearing))))
-                _, rms = fit_circle_known_radius(o.points, 0.5 * float(mark_size(m.id)))
-                R[0, 0] += rms**2
-            out.append(Measurement(int(m.id), np.array([m.range, m.bearing]), R))
+            o = min(objs, key=lambda o: abs(float(wrap_angle(o.bearing - m.bearing))))
+            z, R = known_radius_measurement(o.points, 0.5 * float(mark_size(m.id)), cfg)
+            out.append(Measurement(int(m.id), z, R))
         for o in rest:
             obs.append(o.center)
             radii.append(o.radius if o.radius is not None else 0.5 * _extent(o.points))
-            out.append(Measurement(None, np.array([o.range, o.bearing]), o.cov))
+            out.append(Measurement(None, np.array([o.range, o.bearing]), o.cov, o.points))
     else:
         for d in dets:  # no laser: the camera's range from the mark's size
             if d.range is None:
@@ -467,6 +534,48 @@ def perceive(
         points=P,
         walls=walls,
     )
+
+
+def known_radius_measurement(
+    points: Array, radius: float, config: MissionConfig | None = None
+) -> tuple[Array, Array]:
+    """A landmark's ``z = [r, φ]`` (2,) and ``R`` (2, 2) from its laser points (n, 2) in R.
+
+    The centre is fitted with the landmark's known ``radius`` [m]
+    (:func:`~nao_teach.perception.objects.fit_circle_known_radius`: neither the arc-centroid
+    bias nor a free fit's noise bias, which pulls the centre toward the robot), and ``R`` is
+    the spread of the points over n plus the noise floor of ``config.objects``.
+
+    With ``shape_residual_in_r``, a landmark that is not the assumed circle (a box) leaves
+    residuals about the fitted circle beyond the beams' own noise ``σ_b`` (``laser_sigma``):
+    ``e² = max(0, rms² − σ_b² (n − 2)/n)``. Its centre is then off by up to about twice that
+    (measured on the office's two boxes: 1–1.8 e), in the same direction scan after scan, so
+    ``(2e)²`` enters ``R`` as a position variance: on range, and over r² on bearing. A circle
+    adds about nothing.
+    """
+    from nao_teach.perception.objects import (
+        fit_circle_known_radius,
+        known_radius_center_cov,
+        range_bearing_cov,
+    )
+
+    cfg = config or MissionConfig()
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    c, rms = fit_circle_known_radius(p, radius)
+    r = float(np.hypot(*c))
+    z = np.array([r, math.atan2(c[1], c[0])])
+    ranges = np.hypot(p[:, 0], p[:, 1])
+    s_b = np.maximum(cfg.laser_sigma[0], cfg.laser_sigma[1] * ranges)
+    cov_xy = known_radius_center_cov(p, c, s_b)
+    if not np.all(np.isfinite(cov_xy)):  # one point: the spread of a beam around the rim
+        cov_xy = np.eye(2) * (radius**2 + float(s_b.max()) ** 2)
+    R = range_bearing_cov(c, cov_xy, cfg.objects)
+    n = p.shape[0]
+    if cfg.shape_residual_in_r and n > 2:
+        excess2 = max(0.0, rms**2 - float(np.mean(s_b**2)) * (n - 2) / n)
+        R[0, 0] += 4.0 * excess2
+        R[1, 1] += 4.0 * excess2 / max(r, 1e-3) ** 2
+    return z, R
 
 
 def wall_directions(points: Array, segs: list[np.ndarray], min_length: float = 0.8) -> Array:
@@ -502,9 +611,25 @@ def _extent(pts: Array) -> float:
 class _SLAM:
     """The mission's functional EKF-SLAM state, driven by the pluggable steps."""
 
-    def __init__(self, pose0: Array, cov0: Array, steps: MissionSteps, cfg: MissionConfig):
+    def __init__(
+        self,
+        pose0: Array,
+        cov0: Array,
+        steps: MissionSteps,
+        cfg: MissionConfig,
+        mark_size: Callable[[int], float] | None = None,
+    ):
+        self.mark_size = mark_size
         self.x = np.asarray(pose0, dtype=float).copy()
         self.P = np.asarray(cov0, dtype=float).copy()
+        # The walk biases ride in the first two landmark slots (see WALK_BIAS_NAMES).
+        self.n_bias = len(WALK_BIAS_NAMES) if cfg.walk_bias_states else 0
+        if self.n_bias:
+            self.x = np.concatenate((self.x[:3], np.zeros(self.n_bias)))
+            P = np.zeros((3 + self.n_bias, 3 + self.n_bias))
+            P[:3, :3] = self.P[:3, :3]
+            P[3:, 3:] = np.diag(np.square(walk_bias_prior(cfg)))
+            self.P = P
         self.steps = steps
         self.cfg = cfg
         self.index: dict[int, int] = {}
@@ -516,8 +641,30 @@ class _SLAM:
         self._gate1 = 10.83  # χ² 1 dof, 99.9 %
 
     def predict(self, delta_R: Array, Q: Array) -> None:
+        """Eq. 2 with the pluggable step; with bias states, ``X ⊕ (δ + B b)``.
+
+        The step moves the pose with the bias-corrected increment and leaves the bias slots
+        alone (they are constant, like landmarks); the pose's dependence on the biases,
+        ``M = F_u B``, is then applied as ``P ← T P Tᵀ`` with ``T = I + E_r M E_bᵀ``, which
+        is exactly the augmented filter's ``F P Fᵀ`` (F has M in the robot rows, bias columns).
+        """
+        b = slice(3, 3 + self.n_bias)
+        if self.n_bias:
+            B = walk_bias_jacobian(delta_R)
+            c, s = math.cos(float(self.x[2])), math.sin(float(self.x[2]))
+            M = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ B
+            delta_R = np.asarray(delta_R, dtype=float) + B @ self.x[b]
         x, P = self.steps.predict(self.x, self.P, delta_R, Q)[:2]
-        self.x, self.P = np.asarray(x, dtype=float), np.asarray(P, dtype=float)
+        self.x, self.P = np.asarray(x, dtype=float), np.array(P, dtype=float)
+        if self.n_bias:
+            self.P[:3] += M @ self.P[b]
+            self.P[:, :3] += self.P[:, b] @ M.T
+            self.P = 0.5 * (self.P + self.P.T)
+
+    @property
+    def walk_bias(self) -> Array | None:
+        """The estimated walk biases (:data:`WALK_BIAS_NAMES`), or None without bias states."""
+        return self.x[3 : 3 + self.n_bias].copy() if self.n_bias else None
 
     def _innovation(self, z: Array, j: int, R: Array) -> tuple[Array, Array]:
         z_hat, H = ekf_slam.observe(self.x, j)
@@ -575,7 +722,11 @@ class _SLAM:
             return "obstacle"
         if len(d2s) > 1 and d2s[1][0] < self.gate:
             return "ambiguous"
-        return "updated" if self._update(meas.z, self.index[d2s[0][1]], meas.R) else "rejected"
+        lid = d2s[0][1]
+        z, R = meas.z, meas.R
+        if meas.points is not None and len(meas.points) and self.mark_size is not None:
+            z, R = known_radius_measurement(meas.points, 0.5 * float(self.mark_size(lid)), self.cfg)
+        return "updated" if self._update(z, self.index[lid], R) else "rejected"
 
     def observe_wall(self, alpha_R: float, directions: Array, sigma: float) -> bool:
         """Heading update from a straight wall whose world direction (mod π) is known.
@@ -781,7 +932,7 @@ def run_mission(
     odo0 = robot.odometry()
     odo_prev = odo0
     cov0 = np.diag(np.square(cfg.pose_sigma0))
-    slam = _SLAM(start, cov0, steps, cfg)
+    slam = _SLAM(start, cov0, steps, cfg, robot.mark_size)
     wall_dirs = _wall_directions_of(scen, cfg)
     follower = PathFollower(path, replace(cfg.follower, period=T, u0=cfg.u0), law=steps.pi_step)
     reflex = StopAndTurn(cfg.reflex, reflex=steps.avoid)
@@ -791,7 +942,12 @@ def run_mission(
     )
     plan_i, plan_t = 0, 0.0
     vfh_hold, vfh_active, vfh_events = 0, False, 0
-    calib = OdometryCalibration(cfg.calibration_prior_m if cfg.calibrate_odometry else None)
+    use_calib = cfg.calibrate_odometry and not cfg.walk_bias_states
+    calib = OdometryCalibration(cfg.calibration_prior_m if use_calib else None)
+
+    def predict(delta: Array) -> None:
+        Q = odometry_noise(delta, cfg, bias_states=cfg.walk_bias_states)
+        slam.predict(calib.correct(delta), Q)
 
     times, est, covs, odo_w, truth, cmds = [], [], [], [], [], []
     scans: list[Array] = []  # laser points in R, one per recorded instant (record_scans)
@@ -820,7 +976,7 @@ def run_mission(
         delta = between(odo_prev, odo)
         odo_prev = odo
         x_before = slam.x[:3].copy()
-        slam.predict(calib.correct(delta), odometry_noise(delta, cfg))
+        predict(delta)
         # -- camera → laser → k-means → landmark or obstacle
         marks = robot.landmarks()
         pts = robot.laser_scan().points if robot.has_laser else np.zeros((0, 2))
@@ -920,7 +1076,7 @@ def run_mission(
     odo = robot.odometry()
     delta = between(odo_prev, odo)
     odo_prev = odo
-    slam.predict(calib.correct(delta), odometry_noise(delta, cfg))
+    predict(delta)
     record()
     cmds.append(np.zeros(3))
 
@@ -950,6 +1106,8 @@ def run_mission(
         rejected=slam.rejected,
         nis=slam.nis,
         min_clearance=min_clear,
+        walk_bias=slam.walk_bias,
+        walk_bias_cov=slam.P[3:7, 3:7].copy() if slam.n_bias else None,
     )
     result.metrics = mission_metrics(result)
     if record_scans:

@@ -25,6 +25,7 @@ __all__ = [
     "arc_centroid_bias",
     "fit_circle_kasa",
     "fit_circle_known_radius",
+    "known_radius_center_cov",
     "range_bearing_cov",
     "object_from_points",
     "objects_from_clusters",
@@ -183,6 +184,47 @@ def fit_circle_known_radius(
     d = p - c
     res = np.sqrt(d[:, 0] ** 2 + d[:, 1] ** 2) - radius
     return c, float(np.sqrt(np.mean(res**2)))
+
+
+def known_radius_center_cov(points: ArrayLike, center: ArrayLike, sigma_r: ArrayLike) -> Array:
+    """Covariance (2, 2) [m²] of the known-radius centre fit from the beams' range noise.
+
+    The least-squares fit of :func:`fit_circle_known_radius` minimises ``Σ (‖p_i − c‖ − ρ)²``;
+    its Jacobian rows are ``−n_iᵀ``, with ``n_i`` the outward normal of the circle at point i.
+    A beam's range error ``ε_i`` (std ``σ_i``, along its ray ``u_i``) moves its residual by
+    ``(n_i·u_i) ε_i``, so the first-order (sandwich) covariance is::
+
+        A = Σ n_i n_iᵀ,   W = Σ σ_i² (n_i·u_i)² n_i n_iᵀ,   cov(c) = A⁻¹ W A⁻¹
+
+    The spread of the points over n (the standard error of a mean) would instead read the
+    arc's own extent as noise: for a 6 cm landmark at 1–2 m it overstates the centre's
+    variance several times over (tested against a Monte Carlo of noisy fits).
+
+    Parameters
+    ----------
+    points : (n, 2) laser points in R [m]; center : (2,) the fitted centre [m]
+    sigma_r : range noise std of each beam [m], a scalar or (n,)
+
+    Returns
+    -------
+    (2, 2) covariance in R; ``inf`` on the diagonal when the points cannot fix the centre
+    (fewer than two distinct normals).
+    """
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    d = p - np.asarray(center, dtype=float)
+    dist = np.hypot(d[:, 0], d[:, 1])
+    rng = np.hypot(p[:, 0], p[:, 1])
+    ok = (dist > 1e-12) & (rng > 1e-12)
+    nrm = d[ok] / dist[ok, None]
+    cos_i = np.einsum("ij,ij->i", nrm, p[ok] / rng[ok, None])
+    s2 = np.broadcast_to(np.asarray(sigma_r, dtype=float) ** 2, (p.shape[0],))[ok]
+    A = nrm.T @ nrm
+    if nrm.shape[0] < 2 or np.linalg.det(A) < 1e-12:
+        return np.diag([np.inf, np.inf])
+    W = (nrm * (s2 * cos_i**2)[:, None]).T @ nrm
+    Ai = np.linalg.inv(A)
+    cov = Ai @ W @ Ai
+    return 0.5 * (cov + cov.T)
 
 
 def range_bearing_cov(center: ArrayLike, cov_xy: ArrayLike, cfg: ObjectConfig) -> Array:

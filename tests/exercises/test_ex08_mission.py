@@ -157,12 +157,18 @@ def test_your_loop_walks_to_the_goal_in_the_simulator(ex):
     base = _mission().MissionSteps()
     first_sigma = []  # each landmark's σ [m] when it entered the map (the package's add_landmark)
 
+    updates: dict[int, int] = {}  # landmark index -> update calls
+
     def add_landmark(x, P, z, R):
         out = base.add_landmark(x, P, z, R)
         first_sigma.append(_sigma(np.asarray(out[1], dtype=float)[-2:, -2:]))
         return out
 
-    steps = dataclasses.replace(base, add_landmark=add_landmark)
+    def update(x, P, z, j, R):
+        updates[int(j)] = updates.get(int(j), 0) + 1
+        return base.update(x, P, z, j, R)
+
+    steps = dataclasses.replace(base, add_landmark=add_landmark, update=update)
     out = ex.run(session, np.asarray(sc.goal), steps, max_time=90.0)
     assert out["status"] == "goal", f"run ended with {out['status']!r}: the goal was not reached"
     true = np.asarray(session.service("NaoTeachSim").getTruePose(), dtype=float)
@@ -175,18 +181,23 @@ def test_your_loop_walks_to_the_goal_in_the_simulator(ex):
         got = x[3 + 2 * j : 5 + 2 * j]
         d = float(np.hypot(*(got - np.asarray(lm.shape.center))))
         assert d <= 0.05, f"landmark {lm.id} mapped at {fmt(got)}, {d:.3f} m from the truth"
-    # Seen again and again, a landmark's uncertainty shrinks with each update (the solution ends
-    # at 0.41-0.45 of its first σ; a loop that never updates keeps 1.0).
+    # Seen again and again, a landmark is updated period after period (the solution: hundreds
+    # of updates each), and its uncertainty never grows (it is a constant in the state).
     assert len(first_sigma) == len(index), (
         f"run(session, goal, steps) called steps.add_landmark {len(first_sigma)} times for "
         f"{len(index)} landmarks in the map: pass the steps given on to slam_step"
     )
     P = np.asarray(out["P"], dtype=float)
     for j, s0 in enumerate(first_sigma):
+        n = updates.get(j, 0)
+        assert n >= 20, (
+            f"landmark {j} was updated {n} times after it entered the map: does slam_step "
+            "update with the landmarks it sees again (through steps.update)?"
+        )
         s1 = _sigma(P[3 + 2 * j : 5 + 2 * j, 3 + 2 * j : 5 + 2 * j])
-        assert s1 <= 0.75 * s0, (
-            f"landmark {j}'s uncertainty went from σ = {s0:.4f} m to {s1:.4f} m only: does "
-            "slam_step update with the landmarks it sees again?"
+        assert s1 <= s0 * 1.001, (
+            f"landmark {j}'s uncertainty grew from σ = {s0:.4f} m to {s1:.4f} m: a landmark does "
+            "not move, so neither predict nor update may add to its covariance"
         )
 
 

@@ -251,7 +251,11 @@ def test_perceive_removes_the_arc_bias_and_takes_r_from_perception():
 
     from nao_teach.geometry import ray_cast
     from nao_teach.mission import perceive
-    from nao_teach.perception.objects import ObjectConfig, object_from_points
+    from nao_teach.perception.objects import (
+        known_radius_center_cov,
+        object_from_points,
+        range_bearing_cov,
+    )
 
     angles = (np.arange(44, 726) - 384) * (2 * np.pi / 1024)
     for D, phi in [(0.8, 0.3), (1.5, -0.5), (2.5, 0.0)]:
@@ -264,10 +268,43 @@ def test_perceive_removes_the_arc_bias_and_takes_r_from_perception():
         (m,) = [m for m in perceive(pts, [mark], lambda i: 0.12).landmarks if m.id == 3]
         assert D - centroid_range > 0.03  # the centroid of the arc lies well in front
         assert abs(m.z[0] - D) < 0.002 and abs(m.z[1] - phi) < 0.002
-        # R is the perception's covariance of the refitted centre (with the URG floor).
-        ref = object_from_points(pts, radius=0.06, cfg=ObjectConfig())
-        np.testing.assert_allclose(m.R, ref.cov)
-        assert m.R[0, 0] >= 0.01**2
+        # R: the least-squares covariance of the known-radius fit plus the config's floor.
+        cfg = MissionConfig()
+        s_b = np.maximum(cfg.laser_sigma[0], cfg.laser_sigma[1] * np.hypot(*pts.T))
+        c = object_from_points(pts, radius=0.06).center
+        ref = range_bearing_cov(c, known_radius_center_cov(pts, c, s_b), cfg.objects)
+        np.testing.assert_allclose(m.R, ref, rtol=1e-6)
+        assert m.R[0, 0] >= cfg.objects.sigma_r_min**2 and m.R[1, 1] >= cfg.objects.sigma_phi**2
+
+
+def test_perceive_r_is_consistent_with_the_simulated_urg():
+    """Over noisy scans of a round landmark, νᵀR⁻¹ν must average about 2 (2 dof)."""
+    from types import SimpleNamespace
+
+    from nao_teach.geometry import ray_cast
+    from nao_teach.mission import perceive
+    from nao_teach.sim.sensors import LaserConfig
+
+    lc = LaserConfig()
+    rng = np.random.default_rng(5)
+    angles = (np.arange(44, 726) - 384) * (2 * np.pi / 1024)
+    d2 = []
+    for D, phi in [(0.8, 0.3), (1.5, -0.5), (2.3, 0.1)]:
+        c = D * np.array([np.cos(phi), np.sin(phi)])
+        r0, _ = ray_cast(np.zeros(2), angles, 5.0, None, np.array([[*c, 0.06]]))
+        ok = np.isfinite(r0)
+        mark = SimpleNamespace(id=3, bearing=phi, range=D, size_x=0.1)
+        for _ in range(60):
+            r = r0[ok] + np.where(r0[ok] < 1, lc.sigma_near, lc.sigma_far_frac * r0[ok]) * (
+                rng.standard_normal(ok.sum())
+            )
+            pts = np.stack([r * np.cos(angles[ok]), r * np.sin(angles[ok])], axis=1)
+            (m,) = [m for m in perceive(pts, [mark], lambda i: 0.12).landmarks if m.id == 3]
+            nu = m.z - np.array([D, phi])
+            d2.append(float(nu @ np.linalg.solve(m.R, nu)))
+    n = len(d2)
+    # not over-confident (inside the upper χ² bound) and not more than 2x conservative
+    assert 1.0 < np.mean(d2) < chi2.ppf(0.995, 2 * n) / n, np.mean(d2)
 
 
 def test_perceive_labels_landmarks_and_leaves_obstacles():

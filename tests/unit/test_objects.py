@@ -11,6 +11,7 @@ from nao_teach.perception.objects import (
     arc_centroid_bias,
     fit_circle_kasa,
     fit_circle_known_radius,
+    known_radius_center_cov,
     object_from_points,
     objects_from_clusters,
 )
@@ -113,3 +114,36 @@ def test_objects_from_clusters_sorted_by_bearing():
     labels = np.r_[np.zeros(len(pts) // 2, int), np.ones(len(pts) - len(pts) // 2, int)]
     objs = objects_from_clusters(pts, labels, 3)
     assert len(objs) == 2 and objs[0].bearing < objs[1].bearing
+
+
+@pytest.mark.parametrize(("center", "radius"), [((0.8, 0.3), 0.06), ((2.2, -0.4), 0.08)])
+def test_known_radius_center_cov_matches_monte_carlo(center, radius):
+    """The sandwich covariance of the fit against the spread of 400 noisy fits."""
+    rng = np.random.default_rng(7)
+    sigma = 0.005
+    fits = np.array(
+        [
+            fit_circle_known_radius(scan_circle(center, radius, rng, sigma), radius)[0]
+            for _ in range(400)
+        ]
+    )
+    emp = np.cov(fits.T)
+    clean = scan_circle(center, radius)
+    pred = known_radius_center_cov(clean, fit_circle_known_radius(clean, radius)[0], sigma)
+    # same ellipse: each principal variance within 25 % (400 samples: ±14 % at 2σ)
+    w_pred, V = np.linalg.eigh(pred)
+    w_emp = np.diag(V.T @ emp @ V)
+    np.testing.assert_allclose(w_emp, w_pred, rtol=0.25)
+    # and the spread of the points over n (the arc's extent) is not the centre's error
+    q = clean - clean.mean(axis=0)
+    assert np.trace(q.T @ q / (len(q) - 1) / len(q)) > 3 * np.trace(emp)
+
+
+def test_known_radius_center_cov_degenerate_and_per_beam_sigma():
+    one = known_radius_center_cov(np.array([[1.0, 0.0]]), np.array([1.06, 0.0]), 0.005)
+    assert np.all(np.isinf(np.diag(one)))
+    pts = scan_circle((1.0, 0.2), 0.06)
+    c = fit_circle_known_radius(pts, 0.06)[0]
+    a = known_radius_center_cov(pts, c, 0.005)
+    b = known_radius_center_cov(pts, c, np.full(len(pts), 0.010))
+    np.testing.assert_allclose(b, 4 * a)  # variance scales with σ²

@@ -1,0 +1,180 @@
+"""The mission's noise models against the simulator they run in, and the walk-bias states.
+
+Each noise value in :class:`MissionConfig` is checked against what the simulated NAO and URG
+actually do (so a change on either side that breaks the filter's consistency fails here),
+the augmented prediction against an explicit finite-difference EKF, and the bias estimates
+against the simulated robot's own systematic errors.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from scipy.stats import chi2
+
+from nao_teach.geometry import between, wrap_angle
+from nao_teach.mission import (
+    _SLAM,
+    WALK_BIAS_NAMES,
+    MissionConfig,
+    MissionSteps,
+    _wall_directions_of,
+    perceive,
+    run_mission,
+    walk_bias_jacobian,
+)
+from nao_teach.naoqi.services import SimSession
+from nao_teach.robot import Robot
+from nao_teach.sim.nao import WalkErrorModel
+from nao_teach.sim.world import load_scenario
+
+pytestmark = pytest.mark.timeout(120)
+
+
+def _motion(pose, delta):
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    return np.array(
+        [
+            pose[0] + c * delta[0] - s * delta[1],
+            pose[1] + s * delta[0] + c * delta[1],
+            pose[2] + delta[2],
+        ]
+    )
+
+
+def test_bias_state_prediction_is_the_augmented_ekf():
+    """x' = [X ⊕ (δ + B b), b, m]: the mean, and P' = F P Fᵀ + F_u Q F_uᵀ with F by differences."""
+    cfg = MissionConfig()
+    slam = _SLAM(np.array([0.4, -0.2, 0.7]), np.diag([1e-4, 2e-4, 3e-4]), MissionSteps(), cfg)
+    assert slam.x.shape == (3 + len(WALK_BIAS_NAMES),)
+    rng = np.random.default_rng(3)
+    n = 3 + 4 + 4  # pose, biases, two landmarks
+    x = np.concatenate([slam.x[:3], [0.03, -0.02, 0.1, 0.04], rng.normal(size=4)])
+    A = rng.normal(size=(n, n)) * 0.05
+    P = A @ A.T + 1e-4 * np.eye(n)
+    slam.x, slam.P = x.copy(), P.copy()
+    delta = np.array([0.012, 0.003, 0.025])
+    Q = np.diag([4e-6, 5e-6, 9e-6])
+
+    def g(v):
+        out = v.copy()
+        out[:3] = _motion(v[:3], delta + walk_bias_jacobian(delta) @ v[3:7])
+        return out
+
+    eps = 1e-6
+    F = np.column_stack([(g(x + eps * e) - g(x - eps * e)) / (2 * eps) for e in np.eye(n)])
+    c, s = math.cos(x[2]), math.sin(x[2])
+    F_u = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    P_ref = F @ P @ F.T
+    P_ref[:3, :3] += F_u @ Q @ F_u.T
+    slam.predict(delta, Q)
+    np.testing.assert_allclose(slam.x, g(x), atol=1e-12)
+    np.testing.assert_allclose(slam.P, P_ref, atol=1e-9)
+
+
+def test_without_bias_states_the_state_is_pose_and_landmarks():
+    slam = _SLAM(
+        np.zeros(3), np.eye(3) * 1e-6, MissionSteps(), MissionConfig(walk_bias_states=False)
+    )
+    assert slam.x.shape == (3,) and slam.walk_bias is None
+
+
+def test_walk_biases_are_learned_consistently():
+    """The filter's bias estimate lands on the simulated robot's own systematic errors."""
+    scen = load_scenario("office").without_obstacles()
+    session = SimSession(scen, seed=4)
+    nao = session.backend.nao
+    truth = np.array(
+        [nao.speed_scale - 1.0, nao.lateral_drift, nao.heading_drift, nao.turn_scale - 1.0]
+    )
+    r = run_mission(session, scenario=scen, seed=4)
+    assert r.status == "goal"
+    e = r.walk_bias - truth
+    # consistent: inside the 99.9 % χ² ellipsoid of its own covariance (4 dof) ...
+    assert e @ np.linalg.solve(r.walk_bias_cov, e) < chi2.ppf(0.999, 4), (e, truth)
+    # ... and informative: far tighter than the prior it started from
+    prior = np.square([c for c in (0.05, 0.04, 0.12, 0.05)])
+    assert np.all(np.diag(r.walk_bias_cov) < 0.05 * prior)
+    assert abs(e[2]) < 0.25 * abs(truth[2])  # the heading drift, -0.08 rad/m here
+
+
+def test_q_slip_matches_the_simulated_walk():
+    """Per period, the true increment minus the odometry's: std within ±20 % of Q's slip."""
+    errors = dataclasses.replace(WalkErrorModel.perfect(), slip_xy=0.008, slip_theta=0.01)
+    cfg = MissionConfig()
+    session = SimSession("aisl_lab_no_obstacle", seed=3, nao_kwargs={"errors": errors})
+    robot, sim = Robot(session), session.service("NaoTeachSim")
+    res = []
+    for cmd in [(0.1, 0.0, 0.0), (0.05, 0.0, 0.2)]:
+        robot.move(*cmd)
+        session.sleep(0.5)
+        o0, t0 = robot.odometry(), np.asarray(sim.getTruePose())
+        for _ in range(150):
+            session.sleep(cfg.period)
+            o1, t1 = robot.odometry(), np.asarray(sim.getTruePose())
+            d = between(t0, t1) - between(o0, o1)
+            d[2] = float(wrap_angle(d[2]))
+            res.append(d)
+            o0, t0 = o1, t1
+    std = np.std(res, axis=0)
+    q = np.array([cfg.odo_xy_per_step, cfg.odo_xy_per_step, cfg.odo_theta_per_step])
+    np.testing.assert_allclose(std, q, rtol=0.2)
+
+
+def test_sigma_wall_matches_the_measured_wall_heading_error():
+    scen = load_scenario("office").without_obstacles()
+    cfg = MissionConfig()
+    dirs = _wall_directions_of(scen, cfg)
+    session = SimSession(scen, seed=1)
+    robot, sim = Robot(session), session.service("NaoTeachSim")
+    rng = np.random.default_rng(0)
+    nu = []
+    while len(nu) < 40:
+        X = np.array([rng.uniform(0.5, 7.5), rng.uniform(0.5, 5.5), rng.uniform(-np.pi, np.pi)])
+        if abs(X[0] - 4.5) < 0.4 and X[1] < 3.5:
+            continue  # inside the partition wall
+        session.backend.world.set_true_pose(X)
+        session.sleep(0.1)
+        per = perceive(robot.laser_scan().points, [], robot.mark_size, cfg)
+        if not len(per.walls):
+            continue
+        a = float(per.walls[int(np.argmax(per.walls[:, 1])), 0])
+        th = float(np.asarray(sim.getTruePose())[2])
+        cand = (dirs - a - th + math.pi / 2) % math.pi - math.pi / 2
+        nu.append(float(cand[np.argmin(np.abs(cand))]))
+    rms = float(np.sqrt(np.mean(np.square(nu))))
+    assert 0.6 * cfg.sigma_wall < rms < 1.5 * cfg.sigma_wall, rms
+
+
+def test_tracked_unlabelled_landmark_is_refitted_with_its_known_radius():
+    """A free circle fit is pulled toward the robot; the tracker refits with the mark's radius."""
+    from nao_teach.geometry import ray_cast
+
+    seen = []
+
+    def update(x, P, z, j, R):
+        seen.append(np.array(z))
+        return MissionSteps().update(x, P, z, j, R)
+
+    cfg = MissionConfig()
+    slam = _SLAM(np.zeros(3), np.eye(3) * 1e-6, MissionSteps(update=update), cfg, lambda i: 0.12)
+    c = np.array([1.5, 0.2])
+    angles = (np.arange(44, 726) - 384) * (2 * np.pi / 1024)
+    r, _ = ray_cast(np.zeros(2), angles, 5.0, None, np.array([[*c, 0.06]]))
+    ok = np.isfinite(r)
+    pts = np.c_[r[ok] * np.cos(angles[ok]), r[ok] * np.sin(angles[ok])]
+    z_true = np.array([np.hypot(*c), math.atan2(c[1], c[0])])
+    # map the landmark, then hand the tracker a measurement 9 mm short (a free fit's bias)
+    x, P = MissionSteps().add_landmark(slam.x, slam.P, z_true, np.diag([1e-6, 1e-6]))
+    slam.x, slam.P, slam.index = x, P, {5: (len(x) - 3) // 2 - 1}
+    from nao_teach.mission import Measurement
+
+    short = Measurement(None, z_true - [0.009, 0.0], np.diag([1e-4, 1e-4]), pts)
+    assert slam.observe(short) == "updated"
+    assert abs(seen[-1][0] - z_true[0]) < 1e-3 and abs(seen[-1][1] - z_true[1]) < 1e-3
+    # without points it can only use the measurement as it came
+    assert slam.observe(Measurement(None, short.z, short.R)) == "updated"
+    np.testing.assert_allclose(seen[-1], short.z)
