@@ -818,8 +818,11 @@ class World:
         held until changed. Static objects stop the robot; movable ones are pushed.
         """
         # plain floats (this runs at every control tick): 3 finite real numbers, or an array of
-        # any shape holding them
-        vx, vy, wz = _real3(v_R) or (math.nan,) * 3
+        # any shape holding them; SimNao's tuple of 3 floats skips the general check
+        if type(v_R) is tuple and len(v_R) == 3 and type(v_R[0]) is type(v_R[1]) is float:
+            vx, vy, wz = v_R if type(v_R[2]) is float else (_real3(v_R) or (math.nan,) * 3)
+        else:
+            vx, vy, wz = _real3(v_R) or (math.nan,) * 3
         if not (math.isfinite(vx) and math.isfinite(vy) and math.isfinite(wz)):
             raise ValueError(f"World.set_body_velocity: need 3 finite numbers, got {v_R!r}")
         self._v_R = (vx, vy, wz)
