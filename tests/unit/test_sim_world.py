@@ -365,7 +365,15 @@ def test_set_body_velocity_takes_numpy_scalars_and_rejects_bools_and_strings():
     w.step(1.0)
     ref.step(1.0)
     np.testing.assert_allclose(w.true_pose(), ref.true_pose(), atol=1e-12)
-    for bad in ([True, 0.0, 0.0], ["0.1", "0", "0"], np.array(["1", "2", "3"])):
+    bads = (
+        [True, 0.0, 0.0],
+        ["0.1", "0", "0"],
+        np.array(["1", "2", "3"]),
+        (0.1, 0.0, True),  # a tuple of floats but the last (the fast path's fallback)
+        (math.nan, 0.0, 0.0),
+        (0.1, 0.0),
+    )
+    for bad in bads:
         with pytest.raises(ValueError, match="set_body_velocity: need 3 finite numbers"):
             w.set_body_velocity(bad)
 
