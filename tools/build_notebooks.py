@@ -1160,8 +1160,9 @@ import functools
 
 steps = mission.MissionSteps(predict=predict, update=update, add_landmark=add_landmark)
 base = mission.MissionConfig(controller="open_loop")
-q_fields = ("odo_frac_xy", "odo_frac_theta", "odo_theta_per_m", "odo_xy_per_step",
-            "odo_theta_per_step")
+# Q proper (the white slip and odometry noise) and the priors of the walk-bias states
+q_fields = ("odo_frac_xy", "odo_frac_theta", "odo_theta_per_m", "odo_lateral_per_m",
+            "odo_xy_per_step", "odo_theta_per_step", "odo_white_frac")
 # one mission per Q scale, remembered (the slider below starts from this very run)
 slam_run = functools.lru_cache()(lambda q_scale: mission.run_mission(
     nao_teach.connect("sim://aisl_lab_no_obstacle", seed=2),
@@ -1200,6 +1201,34 @@ vp.plot_consistency(a1, run.times, run.nees, dof=3, kind="pose NEES")
 vp.plot_consistency(a2, np.arange(len(run.nis)), np.asarray(run.nis), dof=2, kind="NIS")
 a2.set_xlabel("update #")
 plt.show()
+"""
+        ),
+        md(
+            r"""
+## The filter learns the walk
+
+A NAO's walk errs the same way all day: its strides are a few per cent long or short, it
+creeps sideways, it curves (a heading drift per metre) and it over- or under-turns. Treated as
+white noise in $Q$, such a constant error makes the filter over-confident: the error grows with
+the distance walked while $Q$ lets the variance grow only as fast. So the mission carries the
+four biases $b$ as states, right after the pose (in the first two landmark slots: your
+`predict`, `update` and `add_landmark` handle them without knowing). The true increment is
+$\delta + B(\delta)\,b$ with
+
+$$B = \begin{bmatrix} \delta_x & 0 & 0 & 0 \\ \delta_y & d & 0 & 0 \\ 0 & 0 & d & \delta_\theta
+\end{bmatrix},\qquad d = \lVert(\delta_x, \delta_y)\rVert,$$
+
+so the pose depends on $b$ through $F_u B$, and every landmark update corrects $b$ a little.
+Below: what your filter learned against the simulated robot's own errors.
+"""
+        ),
+        code(
+            """
+nao = nao_teach.connect("sim://aisl_lab_no_obstacle", seed=2).backend.nao
+true_bias = [nao.speed_scale - 1, nao.lateral_drift, nao.heading_drift, nao.turn_scale - 1]
+sd = np.sqrt(np.diag(run.walk_bias_cov))
+for name, est, s, t in zip(mission.WALK_BIAS_NAMES, run.walk_bias, sd, true_bias):
+    print(f"{name:>14}: estimated {est:+.3f} ± {2 * s:.3f} (2σ), true {t:+.3f}")
 """
         ),
         md(
