@@ -69,6 +69,7 @@ __all__ = [
     "fast_mode",
     "OdometryCalibration",
     "PAPER_LASER",
+    "ROBOT_NOISE",
     "wall_directions",
 ]
 
@@ -78,6 +79,18 @@ _URG_STEP = 2 * math.pi / 1024  # URG-04LX angular step [rad]
 
 #: ALLaser settings of paper Table 3: ``MissionConfig(**PAPER_LASER)``.
 PAPER_LASER = {"laser_range_mm": (20, 1500), "laser_angle": (-math.pi / 2, math.pi / 2)}
+
+#: Noise settings for a real NAO: ``MissionConfig(**ROBOT_NOISE)``. The defaults are measured
+#: on the simulator, whose URG errs independently beam by beam and whose walls are straight; a
+#: real URG-04LX also errs by surface (colour, incidence), the same way on all beams of one
+#: object, and a real wall is not a line. So: the URG spec as R's floor (±10 mm / 1 % and a beam
+#: step as 1σ), a wall heading good to 10 mrad, and the walk model's slip as specified.
+ROBOT_NOISE = {
+    "objects": ObjectConfig(),
+    "sigma_wall": 0.01,
+    "odo_xy_per_step": 0.0025,
+    "odo_theta_per_step": 0.0032,
+}
 
 
 def fast_mode() -> bool:
@@ -124,7 +137,8 @@ class MissionConfig:
         noise floor: by default 1 mm, 0.1 % and 0.5 mrad, what is left after the fit in the
         simulator, whose URG errors are independent from beam to beam. A real URG-04LX errs
         by surface (colour, incidence) too, the same way on all the beams of one object: on
-        a robot use the spec as the floor, ``ObjectConfig()`` (±10 mm / 1 %, one beam step)
+        a robot use the spec as the floor, ``ObjectConfig()`` (±10 mm / 1 %, one beam step):
+        ``MissionConfig(**ROBOT_NOISE)``
     laser_sigma : the beams' range noise std ``(σ_min [m], σ_rel)``: ``max(σ_min, σ_rel r)``,
         the URG-04LX's ±10 mm / ±1 % read as ±2σ (the simulator's ``LaserConfig``)
     max_object_size : laser segments longer than this [m] are walls, not objects

@@ -178,3 +178,17 @@ def test_tracked_unlabelled_landmark_is_refitted_with_its_known_radius():
     # without points it can only use the measurement as it came
     assert slam.observe(Measurement(None, short.z, short.R)) == "updated"
     np.testing.assert_allclose(seen[-1], short.z)
+
+
+def test_robot_noise_is_the_conservative_side():
+    """ROBOT_NOISE (the URG spec as R's floor) must be less confident than the defaults."""
+    from nao_teach.mission import ROBOT_NOISE
+
+    scen = load_scenario("aisl_lab").without_obstacles()
+    runs = {}
+    for name, kw in (("sim", {}), ("robot", ROBOT_NOISE)):
+        r = run_mission(SimSession(scen, seed=3), scenario=scen, config=MissionConfig(**kw))
+        assert r.status == "goal" and r.metrics["goal_error_m"] <= 0.10, (name, r.message)
+        runs[name] = r
+    assert runs["robot"].metrics["nees_mean"] < runs["sim"].metrics["nees_mean"]
+    assert np.median(runs["robot"].est_cov[:, 0, 0]) > np.median(runs["sim"].est_cov[:, 0, 0])
