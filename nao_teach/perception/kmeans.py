@@ -122,6 +122,17 @@ def _first_nearest(H: Array) -> None:
     H[np.cumsum(H, axis=0) > 1.0] = 0.0
 
 
+def _one_hot(S: Array) -> Array:
+    """(k, n) scores of one restart → (k, n) 0/1 membership of the least, in place (eq. 7).
+
+    A tie goes to the lowest index, so each column has exactly one 1.
+    """
+    np.equal(S, np.minimum.reduce(S, axis=0), out=S, casting="unsafe")
+    if np.add.reduce(S, axis=None) != S.shape[1]:
+        _first_nearest(S)
+    return S
+
+
 def _labels_from_scores(S: Array) -> NDArray[np.intp]:
     """(k, n) scores of one restart → (n,) index of the least, the lowest on ties (eq. 7)."""
     # argmin along a contiguous last axis: ~5× faster than along axis 0.
@@ -299,12 +310,14 @@ def _n_distinct(X: Array, at_least: int | None = None) -> int:
 
 def _lloyd(
     X: Array, Xa: Array, XaT: Array, init: Array, max_iter: int, limit: float
-) -> tuple[Array, NDArray[np.int64]]:
+) -> tuple[Array, Array, NDArray[np.int64]]:
     """Alternate eq. 7 and eq. 8 for all restarts until each converges.
 
     Parameters
     ----------
-    X : (n, d) points; Xa (n, d+1) and XaT (d+1, n) the augmented points and their transpose
+    X : (n, d) points (float64, for re-seeding only)
+    Xa : (n, d+1) and XaT : (d+1, n) the augmented points ``[X, 1]`` and their transpose, in the
+        precision the rounds run in (float32 from :meth:`KMeans.fit`: see there)
     init : (B, k, d) initial means of the B restarts
     limit : a restart has converged when the squared shift of its means is ≤ this. When no
         assignment changes, eq. 8 gives the very same means (shift 0): the paper's rule is
@@ -312,17 +325,20 @@ def _lloyd(
 
     Returns
     -------
-    means (B, k, d) and rounds run (B,) of every restart.
+    means (B, k, d) of every restart, the means its last assignment used (B, k, d), and the
+    rounds run (B,); the means in the dtype of ``Xa``.
     """
     B, k, d = init.shape
     n = X.shape[0]
+    dt = Xa.dtype
     # Buffers for the whole batch; with A restarts still running, rows [0, k*A) are used.
-    Ma = np.empty((k * B, d + 1))
-    S = np.empty((k * B, n))
-    sums = np.empty((k * B, d + 1))
-    mn = np.empty(B * n)
-    means = np.ascontiguousarray(init.transpose(1, 0, 2)).reshape(k * B, d)
-    out = np.empty((B, k, d))
+    Ma = np.empty((k * B, d + 1), dtype=dt)
+    S = np.empty((k * B, n), dtype=dt)
+    sums = np.empty((k * B, d + 1), dtype=dt)
+    mn = np.empty(B * n, dtype=dt)
+    means = init.transpose(1, 0, 2).astype(dt).reshape(k * B, d)
+    out = np.empty((B, k, d), dtype=dt)
+    prev = np.empty((B, k, d), dtype=dt)
     n_iter = np.full(B, max_iter, dtype=np.int64)
     active = np.arange(B)
     A = B
@@ -354,27 +370,31 @@ def _lloyd(
         if minimum(counts) > 0.0:
             new = sums_[:, :d] / counts[:, None]
         else:
-            new = _reseed_empty(X, XaT, means, sums_)
+            new = _reseed_empty(X, means.astype(float), sums_.astype(float)).astype(dt)
         diff = np.subtract(new, means).reshape(k, A, d)
         shift = np.einsum("iad,iad->a", diff, diff)  # (A,) squared shift of each restart
-        means = new
         keep = shift > limit
+        if it == max_iter:  # the restarts still running stop here
+            prev[active] = means.reshape(k, A, d).transpose(1, 0, 2)
         if not np.logical_and.reduce(keep):
             gone = ~keep
-            m3 = means.reshape(k, A, d)
+            m3 = new.reshape(k, A, d)
             out[active[gone]] = m3[:, gone].transpose(1, 0, 2)
+            prev[active[gone]] = means.reshape(k, A, d)[:, gone].transpose(1, 0, 2)
             n_iter[active[gone]] = it
             active = active[keep]
             A = active.size
             if A == 0:
                 break
             means = m3[:, keep].reshape(k * A, d)
+        else:
+            means = new
     else:
         out[active] = means.reshape(k, A, d).transpose(1, 0, 2)
-    return out, n_iter
+    return out, prev, n_iter
 
 
-def _reseed_empty(X: Array, XaT: Array, old: Array, sums: Array) -> Array:
+def _reseed_empty(X: Array, old: Array, sums: Array) -> Array:
     """Eq. 8's means, with each empty cluster's mean put on the point farthest from its mean.
 
     ``old`` (k*A, d) the means of the assignment, ``sums`` (k*A, d+1) eq. 8's sums and counts
@@ -390,7 +410,7 @@ def _reseed_empty(X: Array, XaT: Array, old: Array, sums: Array) -> Array:
     for row in np.flatnonzero(counts == 0):
         i, b = divmod(int(row), A)
         mine = old[b::A]  # (k, d) the means restart b's assignment used
-        own = mine[_labels_from_scores(_augment_means(mine) @ XaT)]
+        own = mine[np.argmin(squared_distances(X, mine), axis=1)]  # ties: lowest index
         d2 = ((X - own) ** 2).sum(axis=1)
         for j in range(k):
             t = new[j * A + b]
@@ -467,6 +487,15 @@ class KMeans:
         Checked at construction and again in :meth:`fit` (the attributes may be reassigned):
         ``int(2.5)`` or ``int(True)`` would otherwise run silently with k = 2 or k = 1.
         """
+        if (
+            type(self.n_clusters) is int
+            and type(self.n_init) is int
+            and type(self.max_iter) is int
+            and type(self.tol) is float
+            and min(self.n_clusters, self.n_init, self.max_iter) >= 1
+            and 0.0 <= self.tol < np.inf
+        ):
+            return  # the common case, without the slower abstract-base-class checks
         for name in ("n_clusters", "n_init", "max_iter"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, numbers.Integral):
@@ -542,14 +571,32 @@ class KMeans:
         init = self._initial_means(X, XaT, XaM, rng)  # (B, k, d)
         Xc = XT - (XT.sum(axis=1) / n)[:, None]
         scale = float(np.einsum("ij,ij->", Xc, Xc)) / X.size  # mean variance of the coordinates
-        means, n_iter = _lloyd(X, Xa, XaT, init, int(self.max_iter), max(self.tol, 1e-15) * scale)
-        # Rank the restarts by the inertia of their final means: one assignment step for all.
+        limit = max(self.tol, 1e-15) * scale
+        # The rounds run in float32: they only compare distances (eq. 7) and average points
+        # (eq. 8), and half-width arrays halve the time of every pass of the batch. A point
+        # closer than ~1e-6 m² (in ‖x − m‖²) to the bisector of two means may go to either: it
+        # moves a mean by ~1e-9 m. The winner is then finished in float64 below.
+        XaT32 = XaT.astype(np.float32)
+        Xa32 = XaT32.T.copy()
+        means, prev, n_iter = _lloyd(X, Xa32, XaT32, init, int(self.max_iter), limit)
         B = means.shape[0]
-        S = (_augment_means(means.reshape(B * k, d)) @ XaT).reshape(B, k, n)
-        best = int(np.argmin(np.minimum.reduce(S, axis=1).sum(axis=1)))
-        self.cluster_centers_ = means[best]
-        self.labels_ = _labels_from_scores(S[best])
-        diff = XT - self.cluster_centers_.T[:, self.labels_]  # (d, n)
+        if B > 1:
+            # Rank the restarts by the inertia of their final means (one assignment step).
+            S = (_augment_means(means.reshape(B * k, d)) @ XaT32).reshape(B, k, n)
+            best = int(np.argmin(np.add.reduce(np.minimum.reduce(S, axis=1), axis=1, dtype=float)))
+        else:
+            best = 0
+        # Eq. 8 again in float64 on the winner's last assignment (the one its means came from),
+        # so the means are the exact centroids of their points; a cluster re-seeded in that
+        # round (no points) keeps its seed.
+        mean = means[best].astype(float)
+        sums = _one_hot(_augment_means(prev[best].astype(float)) @ XaT) @ Xa  # (k, d+1)
+        full = sums[:, d] > 0.0
+        mean[full] = sums[full, :d] / sums[full, d:]
+        H = _one_hot(_augment_means(mean) @ XaT)  # eq. 7 for the final means
+        self.cluster_centers_ = mean
+        self.labels_ = (np.arange(k, dtype=float) @ H).astype(np.intp)
+        diff = XT - mean.T @ H  # (d, n) each point minus its mean
         self.inertia_ = float(np.einsum("ij,ij->", diff, diff))  # exact, not the expanded form
         self.n_iter_ = int(n_iter[best])
         self.n_features_in_ = d
