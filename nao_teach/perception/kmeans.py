@@ -36,6 +36,11 @@ __all__ = [
 Array = NDArray[np.float64]
 Seed = int | np.random.Generator | None
 
+try:  # np.einsum without its Python wrapper (~1 µs a call, in loops of µs): same signature
+    from numpy._core.multiarray import c_einsum as _c_einsum
+except ImportError:  # pragma: no cover - other numpy layouts
+    _c_einsum = np.einsum
+
 
 class EmptyClusterWarning(UserWarning):
     """A cluster lost all its points and was re-seeded at the farthest point."""
@@ -245,54 +250,68 @@ def _kmeans_plus_plus(
     B: int,
     rng: np.random.Generator,
     n_trials: int | None = None,
+    tau: float = 0.0,
 ) -> Array:
-    """:func:`kmeans_plus_plus` on precomputed ``XaT = [X, 1]ᵀ`` and ``XaM = [−2X, ‖X‖²]``."""
+    """:func:`kmeans_plus_plus` on precomputed ``XaT = [X, 1]ᵀ`` and ``XaM = [−2X, ‖X‖²]``.
+
+    The arithmetic runs in the dtype of ``XaT``/``XaM``. ``tau`` [m²] is subtracted from every
+    D² before it is clipped at 0 and sampled: in float32 the expanded form leaves a rounding
+    residue (~1e-7 ‖x‖²) where D² is 0, and a point on a chosen mean must keep weight 0.
+    """
     n = X.shape[0]
     L = int(n_trials) if n_trials is not None else 2 + int(np.log(k))
     x2 = XaM[:, -1]
+    dt = XaT.dtype
     rows = np.arange(B)
     rowsL = rows * L
-    lo = np.repeat(rows * n + 1, L)  # restart b's stretch of the flat cumsum starts at b*n + 1
-    picks = np.empty((B, k), dtype=np.intp)
-    picks[:, 0] = rng.integers(0, n, size=B)
+    hi = np.repeat(rows * n + (n - 1), L)  # restart b's points are b*n … b*n + n − 1 (flat)
+    XaMB = np.tile(XaM, (B, 1))  # (B*n, d+1): candidates gathered by their flat index
+    picks = np.empty((k, B), dtype=np.intp)  # flat indices b*n + j
+    picks[0] = rng.integers(0, n, size=B) + rows * n
     # Dm = D² − ‖x‖² (B, n): squared distance to the nearest chosen mean, in the expanded form the
     # matrix product gives; D2 (clipped at 0 against rounding) is what gets sampled.
-    Dm = XaM[picks[:, 0]] @ XaT
-    x2B = np.broadcast_to(x2, (B, n)).copy()  # (B, n): a same-shape add is ~2× faster
+    Dm = XaMB[picks[0]] @ XaT
+    Dm3 = Dm[:, None, :]
+    x2B = np.broadcast_to(x2 - x2.dtype.type(tau), (B, n)).copy()  # same-shape adds: ~2× faster
     D2 = np.add(Dm, x2B)
     np.maximum(D2, 0.0, out=D2)
-    cum = np.empty(B * n + 1)  # [0, cumulative sums of all restarts' D2 rows]
+    cum = np.empty(B * n + 1, dtype=dt)  # [0, cumulative sums of all restarts' D2 rows]
     cum[0] = 0.0
+    cum1 = cum[1:]
     starts = cum[0 : B * n : n]
     ends = cum[n::n]
-    dc = np.empty((B * L, n))
+    width = np.empty(B, dtype=dt)
+    width1, starts1 = width[:, None], starts[:, None]
+    dc = np.empty((B * L, n), dtype=dt)
     dc3 = dc.reshape(B, L, n)
+    pot = np.empty((B, L), dtype=dt)
+    u32 = np.empty((B, L), dtype=dt)
     for c in range(1, k):
         # One cumulative sum over all restarts' rows; restart b draws in its own stretch.
-        np.cumsum(D2, out=cum[1:])
-        width = ends - starts
+        np.cumsum(D2, out=cum1)
+        np.subtract(ends, starts, out=width)
         if not np.minimum.reduce(width) > 0.0:
             raise ValueError(f"KMeans: n_clusters={k} is more than the {c} distinct points in X")
-        u = rng.random((B, L))
-        np.multiply(u, width[:, None], out=u)
-        np.add(u, starts[:, None], out=u)
-        # cum[j] ≤ u < cum[j+1] picks flat point j: never one with D2 = 0 (a chosen mean).
-        cand = np.searchsorted(cum, u.ravel(), side="right")
-        np.subtract(cand, lo, out=cand)  # ≥ 0 as u ≥ its start; > n − 1 only by rounding
-        np.minimum(cand, n - 1, out=cand)
-        np.matmul(XaM[cand], XaT, out=dc)  # (B*L, n) candidates' d² − ‖x‖²
+        u = np.multiply(rng.random((B, L)), width1, out=u32, casting="same_kind")
+        np.add(u, starts1, out=u)
+        # cum[j] ≤ u < cum[j+1] picks flat point j: never one with D2 = 0 (a chosen mean); the
+        # bound only guards against rounding past restart b's end.
+        cand = np.searchsorted(cum1, u.ravel(), side="right")
+        np.minimum(cand, hi, out=cand)
+        np.matmul(XaMB[cand], XaT, out=dc)  # (B*L, n) candidates' d² − ‖x‖²
         if L > 1:
-            np.minimum(dc3, Dm[:, None, :], out=dc3)
-            best = np.add.reduce(dc3, axis=2).argmin(axis=1)  # least potential Σ min(D², d²)
+            np.minimum(dc3, Dm3, out=dc3)
+            best = np.add.reduce(dc3, axis=2, out=pot).argmin(axis=1)  # least Σ min(D², d²)
             best += rowsL
-            Dm = dc[best]
-            picks[:, c] = cand[best]
+            np.take(dc, best, axis=0, out=Dm)
+            picks[c] = cand[best]
         else:
             np.minimum(Dm, dc, out=Dm)
-            picks[:, c] = cand
+            picks[c] = cand
         np.add(Dm, x2B, out=D2)
         np.maximum(D2, 0.0, out=D2)
-    return X[picks]
+    picks -= rows * n
+    return X[picks.T]
 
 
 def _n_distinct(X: Array, at_least: int | None = None) -> int:
@@ -342,41 +361,45 @@ def _lloyd(
     n_iter = np.full(B, max_iter, dtype=np.int64)
     active = np.arange(B)
     A = B
-    minimum, equal, matmul = np.minimum.reduce, np.equal, np.matmul
+    minimum, equal, matmul, einsum = np.minimum.reduce, np.equal, np.matmul, _c_einsum
     xsum = Xa.sum(axis=0)  # (d+1,) Σ [x, 1] over all points
+    views_for = -1
     for it in range(1, max_iter + 1):
-        r = k * A
-        Ma_, S_, sums_ = Ma[:r], S[:r], sums[:r]
-        np.multiply(means, -2.0, out=Ma_[:, :d])
-        np.einsum("ij,ij->i", means, means, out=Ma_[:, d])
+        if views_for != A:  # the buffers' views for A restarts (rebuilt when restarts leave)
+            views_for, r = A, k * A
+            Ma_, S_, sums_ = Ma[:r], S[:r], sums[:r]
+            Mm, Mn = Ma_[:, :d], Ma_[:, d]
+            S2, mn_ = S_.reshape(k, A * n), mn[: A * n]
+            counts, sxy, cnt = sums_[:, d], sums_[:, :d], sums_[:, d:]
+            Ma0, Ma1, S0, sums0, sums1 = Ma_[:A], Ma_[A:], S_[:A], sums_[:A], sums_[A:]
+        np.multiply(means, -2.0, out=Mm)
+        einsum("ij,ij->i", means, means, out=Mn)
         if k == 2:
             # Two means: x is nearer m0 iff s0 − s1 ≤ 0 (a tie goes to 0), one (A, n) product
             # and one comparison; S_1's sums are all the points' sums minus S_0's.
-            np.subtract(Ma_[:A], Ma_[A:], out=Ma_[A:])
-            g = matmul(Ma_[A:], XaT, out=S_[:A])
-            np.less_equal(g, 0.0, out=g, casting="unsafe")
-            matmul(g, Xa, out=sums_[:A])
-            np.subtract(xsum, sums_[:A], out=sums_[A:])
+            np.subtract(Ma0, Ma1, out=Ma1)
+            matmul(Ma1, XaT, out=S0)
+            np.less_equal(S0, 0.0, out=S0, casting="unsafe")
+            matmul(S0, Xa, out=sums0)
+            np.subtract(xsum, sums0, out=sums1)
         else:
             matmul(Ma_, XaT, out=S_)  # eq. 7's scores (k*A, n)
-            S2 = S_.reshape(k, A * n)
             # The one-hot membership overwrites the scores (one buffer: less memory traffic).
-            equal(S2, minimum(S2, axis=0, out=mn[: A * n]), out=S2, casting="unsafe")
+            equal(S2, minimum(S2, axis=0, out=mn_), out=S2, casting="unsafe")
             matmul(S_, Xa, out=sums_)  # eq. 8's sums and counts
-            if np.add.reduce(sums_[:, d]) != A * n:  # exact ties: one S_i per point
+            if np.add.reduce(counts) != A * n:  # exact ties: one S_i per point
                 _first_nearest(S2)
                 matmul(S_, Xa, out=sums_)
-        counts = sums_[:, d]
         if minimum(counts) > 0.0:
-            new = sums_[:, :d] / counts[:, None]
+            new = sxy / cnt
         else:
             new = _reseed_empty(X, means.astype(float), sums_.astype(float)).astype(dt)
         diff = np.subtract(new, means).reshape(k, A, d)
-        shift = np.einsum("iad,iad->a", diff, diff)  # (A,) squared shift of each restart
-        keep = shift > limit
+        shift = einsum("iad,iad->a", diff, diff)  # (A,) squared shift of each restart
         if it == max_iter:  # the restarts still running stop here
             prev[active] = means.reshape(k, A, d).transpose(1, 0, 2)
-        if not np.logical_and.reduce(keep):
+        if minimum(shift) <= limit:  # some restarts converged: they leave the batch
+            keep = shift > limit
             gone = ~keep
             m3 = new.reshape(k, A, d)
             out[active[gone]] = m3[:, gone].transpose(1, 0, 2)
@@ -523,11 +546,25 @@ class KMeans:
             raise ValueError(f"KMeans: {what} has NaN/inf in rows {bad[:10].tolist()}")
         return X
 
-    def _initial_means(self, X: Array, XaT: Array, XaM: Array, rng: np.random.Generator) -> Array:
+    def _initial_means(self, X: Array, XaT32: Array, rng: np.random.Generator) -> Array:
         k = int(self.n_clusters)
         if isinstance(self.init, str):
             if self.init == "k-means++":
-                return _kmeans_plus_plus(X, XaT, XaM, k, int(self.n_init), rng)
+                # Seeding in float32 (half-width candidate passes), with points within
+                # tau = 8 ε₃₂ max ‖x‖² (in D²) of a chosen mean given weight 0 against rounding.
+                # Running out of such points is checked again in float64 before it is an error.
+                XaM32 = np.empty_like(XaT32)
+                d = X.shape[1]
+                np.multiply(XaT32[:d], -2.0, out=XaM32[:d])
+                np.einsum("ij,ij->j", XaT32[:d], XaT32[:d], out=XaM32[d])
+                tau = 8.0 * float(np.finfo(np.float32).eps) * float(XaM32[d].max())
+                try:
+                    return _kmeans_plus_plus(
+                        X, XaT32, XaM32.T.copy(), k, int(self.n_init), rng, tau=tau
+                    )
+                except ValueError:
+                    _, XaT, _, XaM = _prepare(X)
+                    return _kmeans_plus_plus(X, XaT, XaM, k, int(self.n_init), rng)
             if self.init == "random":
                 uniq = np.unique(X, axis=0)
                 picks = [rng.choice(uniq.shape[0], k, replace=False) for _ in range(self.n_init)]
@@ -567,10 +604,16 @@ class KMeans:
                 )
         rng = np.random.default_rng(self.random_state)
         n, d = X.shape
-        XT, XaT, Xa, XaM = _prepare(X)
-        init = self._initial_means(X, XaT, XaM, rng)  # (B, k, d)
-        Xc = XT - (XT.sum(axis=1) / n)[:, None]
-        scale = float(np.einsum("ij,ij->", Xc, Xc)) / X.size  # mean variance of the coordinates
+        XaT = np.empty((d + 1, n))  # [X, 1]ᵀ
+        XT = XaT[:d]
+        XT[...] = X.T
+        XaT[d] = 1.0
+        Xa = XaT.T
+        # Σ[x, 1][x, 1]ᵀ: the mean variance of the coordinates (scikit-learn's tol scale) from
+        # the sums and sums of squares, in one product.
+        G = XaT @ Xa
+        mu = G[d, :d] / n
+        scale = max(float(np.trace(G[:d, :d]) / n - mu @ mu) / d, 0.0)
         limit = max(self.tol, 1e-15) * scale
         # The rounds run in float32: they only compare distances (eq. 7) and average points
         # (eq. 8), and half-width arrays halve the time of every pass of the batch. A point
@@ -578,6 +621,7 @@ class KMeans:
         # moves a mean by ~1e-9 m. The winner is then finished in float64 below.
         XaT32 = XaT.astype(np.float32)
         Xa32 = XaT32.T.copy()
+        init = self._initial_means(X, XaT32, rng)  # (B, k, d)
         means, prev, n_iter = _lloyd(X, Xa32, XaT32, init, int(self.max_iter), limit)
         B = means.shape[0]
         if B > 1:
