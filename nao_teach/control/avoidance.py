@@ -7,9 +7,10 @@ sonars' security area (0.3 m), stops and turns by an angle, then walks on. Two f
   either sonar distance is below ``security``, stop (``vx = 0``) and turn away from the nearer
   side (``vtheta > 0`` turns left, i.e. when the right sonar is the nearer); else walk forward.
 * :class:`StopAndTurn` — the behaviour as ``ALNavigation.moveTo`` shows it over time: a small
-  state machine (walk → stop → turn by ``turn_angle`` → walk ``clear_distance`` → hand back to
-  the path follower), measuring its turn and walk on the robot's own odometry so it does not
-  depend on the speeds it asked for being the speeds it got.
+  state machine (walk → stop → turn by ``turn_angle``, or from ``min_turn`` on until the sonars
+  are clear → walk ``clear_distance`` → hand back to the path follower), measuring its turn
+  and walk on the robot's own odometry so it does not depend on the speeds it asked for being
+  the speeds it got.
 
 The stopping distance of the reflex is what the robot covers between an echo inside the
 security distance and standing still: one sonar period at walking speed plus the walk's own
@@ -165,6 +166,28 @@ class AvoidanceConfig:
     only): while the path follower drives, the laser's view of the sides, which the sonar
     cones (±55°) do not cover, vetoes sidesteps and turns toward a side nearer than this
     (:func:`side_veto`).
+
+    ``min_turn`` [rad] (beyond the paper; None = always the whole ``turn_angle``): turn at
+    least this much, then stop turning as soon as both sonars read clear (by
+    ``clear_margin``), instead of always finishing ``turn_angle``. A fixed 0.7 rad turn
+    overshoots in a gap between two objects: turning away from the one brings the other into
+    the opposite cone, the reflex turns back, and the robot dithers in the gap or turns round
+    and walks back (aisl_lab: the obstacle and landmark 2 leave a 0.60 m gap beside the
+    path). Measured with the mission (``avoidance="reflex"``, goal within 0.10 m, no
+    collision): aisl_lab seeds 0–19 20/20 with ``min_turn = 0.35`` against 11/20 without,
+    seeds 20–39 20/20 against 9/20; 0.2 and 0.5 gave 19 and 20 of 20 on seeds 0–19; office
+    seeds 0–9 9/10 either way, median duration 178 s against 232 s (``min_turn = 0.5`` there:
+    8/10 and collisions). A turn still blocked after ``turn_angle`` counts as a new trigger
+    either way, so ``max_triggers`` keeps its meaning.
+
+    ``side_memory`` [m] (beyond the paper; None = off, the default): keep the first trigger's
+    turn direction for the re-triggers of an avoidance episode, which ends once the robot has
+    walked ``side_memory`` metres (odometry path length) without a trigger. It stops a
+    dither between left and right when an obstacle straight ahead puts the nearer sonar to
+    chance. Measured worse in the simulator, so off: in aisl_lab the second trigger of a
+    detour is usually another object on the remembered side (the landmark beside the gap),
+    and turning toward it sends the robot back (20 seeds, with ``min_turn = 0.35``: 18/20
+    at 0.5 m, 8/20 at 1 m, against 20/20 without memory).
     """
 
     security: float = 0.3
@@ -175,6 +198,8 @@ class AvoidanceConfig:
     max_triggers: int = 12
     clear_margin: float = 0.0
     side_security: float | None = 0.3
+    min_turn: float | None = 0.35
+    side_memory: float | None = None
 
     def __post_init__(self) -> None:
         for name in ("security", "turn_angle", "turn_rate", "forward"):
@@ -186,6 +211,10 @@ class AvoidanceConfig:
             raise ValueError(
                 f"AvoidanceConfig.side_security: must be > 0 or None, got {self.side_security}"
             )
+        for name in ("min_turn", "side_memory"):
+            v = getattr(self, name)
+            if v is not None and not v > 0:
+                raise ValueError(f"AvoidanceConfig.{name}: must be > 0 or None, got {v}")
         if not self.clear_distance >= 0:
             raise ValueError(
                 f"AvoidanceConfig.clear_distance: must be >= 0, got {self.clear_distance}"
@@ -215,11 +244,20 @@ class StopAndTurn:
         self._turned = 0.0
         self._last_theta = 0.0
         self._start_xy = np.zeros(2)
+        self._side: float | None = None  # turn sign of the current avoidance episode
+        self._walked = 0.0  # odometry path length since the last trigger [m]
+        self._prev_xy: np.ndarray | None = None
 
     @property
     def active(self) -> bool:
         """True while the reflex (not the path follower) drives."""
         return self.state is not AvoidState.IDLE
+
+    @property
+    def side(self) -> float | None:
+        """The turn direction remembered for this avoidance episode (+1 left, -1 right), or
+        None (no episode, or ``side_memory`` off)."""
+        return self._side
 
     @property
     def stuck(self) -> bool:
@@ -240,11 +278,22 @@ class StopAndTurn:
         """One control period; see the class docstring."""
         c = self.config
         X = np.asarray(X_odo, dtype=float)
+        if self._prev_xy is not None:
+            self._walked += float(np.hypot(*(X[:2] - self._prev_xy)))
+        self._prev_xy = X[:2].copy()
+        if self._side is not None and self._walked >= (c.side_memory or 0.0):
+            self._side = None  # walked far enough without a trigger: the episode is over
         if self.state is AvoidState.IDLE or self.state is AvoidState.CLEAR:
             blocked, sign = self._decide(sonar_left, sonar_right)
             if blocked:
-                # Stop and turn away from the nearer side (the paper's reflex).
+                # Stop and turn away from the nearer side (the paper's reflex), or the way this
+                # avoidance episode already goes round (side_memory).
+                if self._side is not None:
+                    sign = self._side
+                elif c.side_memory is not None:
+                    self._side = sign
                 self._turn_sign = sign
+                self._walked = 0.0
                 self.state = AvoidState.TURN
                 self._turned = 0.0
                 self._last_theta = float(X[2])
@@ -254,10 +303,13 @@ class StopAndTurn:
         if self.state is AvoidState.TURN:
             self._turned += abs(float(wrap_angle(X[2] - self._last_theta)))
             self._last_theta = float(X[2])
-            if self._turned < c.turn_angle:
-                return (0.0, 0.0, self._turn_sign * c.turn_rate)
             m = c.clear_margin
-            if self.blocked(sonar_left - m, sonar_right - m):
+            clear = not self.blocked(sonar_left - m, sonar_right - m)
+            # min_turn: stop turning once clear, not only after the whole turn_angle.
+            early = c.min_turn is not None and self._turned >= c.min_turn and clear
+            if self._turned < c.turn_angle and not early:
+                return (0.0, 0.0, self._turn_sign * c.turn_rate)
+            if not clear:
                 # Not clear by the margin: keep turning another turn_angle (counts as a new
                 # trigger, so a robot boxed in reports itself stuck instead of spinning).
                 self._turned = 0.0

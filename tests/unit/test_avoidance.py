@@ -168,6 +168,140 @@ def test_dead_end_reports_stuck():
     assert beh.stuck
 
 
+def _turn_in_place(beh, sonar_of_heading, th0=0.0, dth=0.05, n=200):
+    """Drive ``beh`` with sonar readings that depend on the heading only (the robot turns in
+    place; a CLEAR walk ends the script). Returns the heading at which it walked off, or None."""
+    th = th0
+    for _ in range(n):
+        cmd = beh.step(*sonar_of_heading(th), [0.0, 0.0, th])
+        if cmd is not None and cmd[0] > 0:
+            return th
+        if cmd is not None:
+            th += np.sign(cmd[2]) * dth
+    return None
+
+
+def _gap(th):
+    """A gap: the object that triggered is in the right cone until the robot has turned 0.3 rad
+    left; a second object enters the left cone once it has turned beyond 0.6 rad."""
+    return (0.25 if th > 0.6 else 2.0), (0.25 if th < 0.3 else 2.0)
+
+
+def test_min_turn_walks_off_once_clear():
+    # Default (min_turn 0.35): the sonars are clear from 0.3 rad on, so it walks off at the
+    # first check past 0.35 rad, before the second object enters the left cone.
+    beh = StopAndTurn(AvoidanceConfig())
+    th = _turn_in_place(beh, _gap)
+    assert th is not None and 0.35 <= th < 0.6
+    assert beh.total_triggers == 1 and beh.state is AvoidState.CLEAR
+
+
+def test_full_turn_overshoots_into_the_gap_side():
+    # The paper's fixed turn (min_turn=None) finishes its 0.7 rad, the second object is then
+    # in the left cone: a new trigger, and it keeps turning (the dither the option removes).
+    beh = StopAndTurn(AvoidanceConfig(min_turn=None))
+    cmd = None
+    for th in np.arange(0.0, 0.76, 0.05):
+        cmd = beh.step(*_gap(th), [0.0, 0.0, th])
+    assert beh.total_triggers == 2 and beh.state is AvoidState.TURN and cmd[0] == 0.0
+
+
+def test_min_turn_is_a_minimum():
+    # Clear readings before min_turn is reached: keep turning; still blocked after it: keep
+    # turning up to turn_angle without a new trigger (max_triggers keeps its meaning).
+    beh = StopAndTurn(AvoidanceConfig(min_turn=0.35, turn_angle=0.7))
+    beh.step(2.0, 0.2, [0.0, 0.0, 0.0])  # trigger: turn left
+    assert beh.step(2.0, 2.0, [0.0, 0.0, 0.2]) == (0.0, 0.0, 0.5)  # 0.2 < 0.35: turning on
+    assert beh.step(2.0, 0.2, [0.0, 0.0, 0.5])[0] == 0.0  # blocked: turning on
+    assert beh.total_triggers == 1
+    assert beh.step(2.0, 0.2, [0.0, 0.0, 0.75])[0] == 0.0  # full turn, blocked: new trigger
+    assert beh.total_triggers == 2 and beh.triggers == 2
+    assert beh.step(2.0, 2.0, [0.0, 0.0, 1.15])[0] > 0  # 0.4 rad of the new turn, clear
+    assert beh.state is AvoidState.CLEAR
+
+
+def _episode(beh, first, second, walk_between):
+    """Trigger on ``first`` readings, turn 0.7 rad, walk clear, walk ``walk_between`` m more
+    (idle), then trigger on ``second``; returns the sign of the second turn."""
+    X = np.zeros(3)
+    assert beh.step(*first, X)[0] == 0.0
+    X = np.array([0.0, 0.0, 0.8 * np.sign(beh._turn_sign)])
+    assert beh.step(2.0, 2.0, X)[0] > 0  # turned, clear: walk
+    X = X + [beh.config.clear_distance + 0.01, 0.0, 0.0]
+    assert beh.step(2.0, 2.0, X) is None  # walked clear: idle
+    X = X + [walk_between, 0.0, 0.0]
+    assert beh.step(2.0, 2.0, X) is None
+    cmd = beh.step(*second, X)
+    assert cmd[0] == 0.0 and beh.state is AvoidState.TURN
+    return np.sign(cmd[2])
+
+
+def test_side_memory_keeps_the_first_side():
+    # First trigger: the right sonar is nearer (turn left); on the re-trigger the left one is
+    # nearer. With memory the turn stays left; the memoryless reflex turns right.
+    cfg = AvoidanceConfig(side_memory=1.0)
+    beh = StopAndTurn(cfg)
+    assert _episode(beh, (0.29, 0.28), (0.28, 0.29), 0.2) == 1.0
+    assert beh.side == 1.0
+    plain = StopAndTurn(AvoidanceConfig(side_memory=None))
+    assert _episode(plain, (0.29, 0.28), (0.28, 0.29), 0.2) == -1.0
+    assert plain.side is None
+    # ... and to the other side too
+    assert _episode(StopAndTurn(cfg), (0.28, 0.29), (0.29, 0.28), 0.2) == -1.0
+
+
+def test_side_memory_expires_after_the_configured_distance():
+    # 0.36 m of clear walk + 0.7 m = 1.06 m without a trigger > 1.0 m: the episode is over.
+    cfg = AvoidanceConfig(side_memory=1.0)
+    beh = StopAndTurn(cfg)
+    assert _episode(beh, (0.29, 0.28), (0.28, 0.29), 0.7) == -1.0
+    assert beh.side == -1.0  # a new episode, on the new trigger's side
+    # 0.36 + 0.6 = 0.96 m < 1.0 m: still remembered
+    assert _episode(StopAndTurn(cfg), (0.29, 0.28), (0.28, 0.29), 0.6) == 1.0
+    # A longer memory keeps it over the same walk
+    longer = StopAndTurn(AvoidanceConfig(side_memory=2.0))
+    assert _episode(longer, (0.29, 0.28), (0.28, 0.29), 0.7) == 1.0
+
+
+def test_side_memory_counts_from_the_last_trigger():
+    # Three triggers 0.9 m apart: each re-trigger restarts the count, so the side is kept
+    # although 1.8 m > side_memory have been walked since the episode began.
+    beh = StopAndTurn(AvoidanceConfig(side_memory=1.0, clear_distance=0.0))
+    X = np.zeros(3)
+    signs = []
+    for k, reading in enumerate([(2.0, 0.2), (0.2, 2.0), (0.2, 2.0)]):
+        X = np.array([0.9 * k, 0.0, 0.0])
+        beh.step(2.0, 2.0, X)
+        signs.append(np.sign(beh.step(*reading, X)[2]))
+        beh.step(2.0, 2.0, X + [0.0, 0.0, 0.8 * signs[-1]])  # turned, clear
+        beh.step(2.0, 2.0, X + [0.0, 0.0, 0.8 * signs[-1]])  # clear_distance 0: idle
+        assert beh.state is AvoidState.IDLE
+    assert signs == [1.0, 1.0, 1.0]
+
+
+def test_new_settings_bad_input():
+    for name in ("min_turn", "side_memory"):
+        for bad in (0.0, -1.0, float("nan")):
+            with pytest.raises(ValueError, match=name):
+                AvoidanceConfig(**{name: bad})
+        assert getattr(AvoidanceConfig(**{name: None}), name) is None
+
+
+def test_dead_end_reports_stuck_with_side_memory():
+    # The memory must not hide a box: surrounded, it still reports itself stuck.
+    ang = np.linspace(0, 2 * np.pi, 16, endpoint=False)
+    circles = np.stack([0.4 * np.cos(ang), 0.4 * np.sin(ang), np.full(16, 0.1)], axis=1)
+    beh = StopAndTurn(AvoidanceConfig(max_triggers=3, side_memory=1.0))
+    X = np.zeros(3)
+    for _ in range(400):
+        l, r = _sonar(X, circles)
+        cmd = beh.step(l, r, X) or (0.1, 0.0, 0.0)
+        X = compose(X, np.array(cmd) * 0.1)
+        if beh.stuck:
+            break
+    assert beh.stuck
+
+
 # ------------------------------------------------------------------------ in the simulator
 
 
@@ -232,3 +366,22 @@ def test_side_veto_stops_motion_toward_a_near_side_only():
     assert side_veto((0.1, -0.05, -0.3), 1.0, 0.2, 0.3) == (0.1, 0.0, 0.0)  # right near
     assert side_veto((0.1, 0.05, 0.3), 1.0, 1.0, 0.3) == (0.1, 0.05, 0.3)  # both clear
     assert side_veto((0.0, 0.05, 0.3), 0.2, 1.0, 0.3) == (0.0, 0.0, 0.3)  # turn in place kept
+
+
+@pytest.mark.parametrize("seed", [2, 7])
+def test_reflex_mission_gets_through_the_aisl_lab_gap(seed):
+    """The whole mission with the reflex on aisl_lab: seeds whose detour goes right, into the
+    0.60 m gap between the obstacle and landmark 2 (with the paper's fixed 0.7 rad turns these
+    two turned round there and timed out, 0.86 and 0.97 m from the goal)."""
+    mission = pytest.importorskip("nao_teach.mission")
+    services = pytest.importorskip("nao_teach.naoqi.services")
+    world = pytest.importorskip("nao_teach.sim.world")
+    scen = world.load_scenario("aisl_lab")
+    session = services.SimSession(scen, seed=seed)
+    try:
+        cfg = mission.MissionConfig(avoidance="reflex")
+        r = mission.run_mission(session, scenario=scen, config=cfg, seed=seed)
+    finally:
+        session.close()
+    assert r.metrics["collisions"] == 0
+    assert r.metrics["goal_error_m"] <= 0.10, (r.status, r.message)
