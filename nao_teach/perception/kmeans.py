@@ -36,6 +36,8 @@ __all__ = [
 Array = NDArray[np.float64]
 Seed = int | np.random.Generator | None
 
+_EPS32 = float(np.finfo(np.float32).eps)
+
 try:  # np.einsum without its Python wrapper (~1 µs a call, in loops of µs): same signature
     from numpy._core.multiarray import c_einsum as _c_einsum
 except ImportError:  # pragma: no cover - other numpy layouts
@@ -105,7 +107,7 @@ def _prepare(X: Array) -> tuple[Array, Array, Array, Array]:
     XaT[d] = 1.0
     XaMT = np.empty((d + 1, n))
     np.multiply(XT, -2.0, out=XaMT[:d])
-    np.einsum("ij,ij->j", XT, XT, out=XaMT[d])
+    _c_einsum("ij,ij->j", XT, XT, out=XaMT[d])
     return XT, XaT, XaT.T.copy(), XaMT.T.copy()
 
 
@@ -114,7 +116,7 @@ def _augment_means(M: Array, out: Array | None = None) -> Array:
     if out is None:
         out = np.empty((M.shape[0], M.shape[1] + 1))
     np.multiply(M, -2.0, out=out[:, :-1])
-    np.einsum("ij,ij->i", M, M, out=out[:, -1])
+    _c_einsum("ij,ij->i", M, M, out=out[:, -1])
     return out
 
 
@@ -556,8 +558,8 @@ class KMeans:
                 XaM32 = np.empty_like(XaT32)
                 d = X.shape[1]
                 np.multiply(XaT32[:d], -2.0, out=XaM32[:d])
-                np.einsum("ij,ij->j", XaT32[:d], XaT32[:d], out=XaM32[d])
-                tau = 8.0 * float(np.finfo(np.float32).eps) * float(XaM32[d].max())
+                _c_einsum("ij,ij->j", XaT32[:d], XaT32[:d], out=XaM32[d])
+                tau = 8.0 * _EPS32 * float(np.maximum.reduce(XaM32[d]))
                 try:
                     return _kmeans_plus_plus(
                         X, XaT32, XaM32.T.copy(), k, int(self.n_init), rng, tau=tau
@@ -641,7 +643,7 @@ class KMeans:
         self.cluster_centers_ = mean
         self.labels_ = (np.arange(k, dtype=float) @ H).astype(np.intp)
         diff = XT - mean.T @ H  # (d, n) each point minus its mean
-        self.inertia_ = float(np.einsum("ij,ij->", diff, diff))  # exact, not the expanded form
+        self.inertia_ = float(_c_einsum("ij,ij->", diff, diff))  # exact, not the expanded form
         self.n_iter_ = int(n_iter[best])
         self.n_features_in_ = d
         return self
