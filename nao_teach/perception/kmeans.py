@@ -330,7 +330,13 @@ def _n_distinct(X: Array, at_least: int | None = None) -> int:
 
 
 def _lloyd(
-    X: Array, Xa: Array, XaT: Array, init: Array, max_iter: int, limit: float
+    X: Array,
+    Xa: Array,
+    XaT: Array,
+    init: Array,
+    max_iter: int,
+    limit: float,
+    offset: Array | None = None,
 ) -> tuple[Array, Array, NDArray[np.int64]]:
     """Alternate eq. 7 and eq. 8 for all restarts until each converges.
 
@@ -340,6 +346,7 @@ def _lloyd(
     Xa : (n, d+1) and XaT : (d+1, n) the augmented points ``[X, 1]`` and their transpose, in the
         precision the rounds run in (float32 from :meth:`KMeans.fit`: see there)
     init : (B, k, d) initial means of the B restarts
+    offset : (d,) the origin of ``Xa``/``XaT`` in X's frame (they hold X − offset), or None
     limit : a restart has converged when the squared shift of its means is ≤ this. When no
         assignment changes, eq. 8 gives the very same means (shift 0): the paper's rule is
         included.
@@ -347,7 +354,7 @@ def _lloyd(
     Returns
     -------
     means (B, k, d) of every restart, the means its last assignment used (B, k, d), and the
-    rounds run (B,); the means in the dtype of ``Xa``.
+    rounds run (B,); the means in the dtype and frame of ``Xa`` (X − offset).
     """
     B, k, d = init.shape
     n = X.shape[0]
@@ -357,7 +364,8 @@ def _lloyd(
     S = np.empty((k * B, n), dtype=dt)
     sums = np.empty((k * B, d + 1), dtype=dt)
     mn = np.empty(B * n, dtype=dt)
-    means = init.transpose(1, 0, 2).astype(dt).reshape(k * B, d)
+    off = np.zeros(d) if offset is None else np.asarray(offset, dtype=float)
+    means = (init.transpose(1, 0, 2) - off).astype(dt).reshape(k * B, d)
     out = np.empty((B, k, d), dtype=dt)
     prev = np.empty((B, k, d), dtype=dt)
     n_iter = np.full(B, max_iter, dtype=np.int64)
@@ -395,7 +403,9 @@ def _lloyd(
         if minimum(counts) > 0.0:
             new = sxy / cnt
         else:
-            new = _reseed_empty(X, means.astype(float), sums_.astype(float)).astype(dt)
+            s64 = sums_.astype(float)
+            s64[:, :d] += s64[:, d:] * off  # the sums in X's frame
+            new = (_reseed_empty(X, means.astype(float) + off, s64) - off).astype(dt)
         diff = np.subtract(new, means).reshape(k, A, d)
         shift = einsum("iad,iad->a", diff, diff)  # (A,) squared shift of each restart
         if it == max_iter:  # the restarts still running stop here
@@ -549,6 +559,7 @@ class KMeans:
         return X
 
     def _initial_means(self, X: Array, XaT32: Array, rng: np.random.Generator) -> Array:
+        """(B, k, d) initial means in X's frame; ``XaT32`` = [X − c, 1]ᵀ in float32 (any c)."""
         k = int(self.n_clusters)
         if isinstance(self.init, str):
             if self.init == "k-means++":
@@ -617,26 +628,29 @@ class KMeans:
         mu = G[d, :d] / n
         scale = max(float(np.trace(G[:d, :d]) / n - mu @ mu) / d, 0.0)
         limit = max(self.tol, 1e-15) * scale
-        # The rounds run in float32: they only compare distances (eq. 7) and average points
-        # (eq. 8), and half-width arrays halve the time of every pass of the batch. A point
-        # closer than ~1e-6 m² (in ‖x − m‖²) to the bisector of two means may go to either: it
-        # moves a mean by ~1e-9 m. The winner is then finished in float64 below.
-        XaT32 = XaT.astype(np.float32)
-        Xa32 = XaT32.T.copy()
-        init = self._initial_means(X, XaT32, rng)  # (B, k, d)
-        means, prev, n_iter = _lloyd(X, Xa32, XaT32, init, int(self.max_iter), limit)
+        # The rounds run in float32, on the points relative to their mean (so that rounding is
+        # relative to the extent of the data, not to its distance from the origin): they only
+        # compare distances (eq. 7) and average points (eq. 8), and half-width arrays halve the
+        # time of every pass of the batch. A point within ~1e-7 × extent² (in ‖x − m‖²) of the
+        # bisector of two means may go to either. The winner is finished in float64 below.
+        XcT32 = np.empty((d + 1, n), dtype=np.float32)
+        np.subtract(XT, mu[:, None], out=XcT32[:d], casting="same_kind")
+        XcT32[d] = 1.0
+        Xc32 = XcT32.T.copy()
+        init = self._initial_means(X, XcT32, rng)  # (B, k, d)
+        means, prev, n_iter = _lloyd(X, Xc32, XcT32, init, int(self.max_iter), limit, mu)
         B = means.shape[0]
         if B > 1:
             # Rank the restarts by the inertia of their final means (one assignment step).
-            S = (_augment_means(means.reshape(B * k, d)) @ XaT32).reshape(B, k, n)
+            S = (_augment_means(means.reshape(B * k, d)) @ XcT32).reshape(B, k, n)
             best = int(np.argmin(np.add.reduce(np.minimum.reduce(S, axis=1), axis=1, dtype=float)))
         else:
             best = 0
         # Eq. 8 again in float64 on the winner's last assignment (the one its means came from),
         # so the means are the exact centroids of their points; a cluster re-seeded in that
         # round (no points) keeps its seed.
-        mean = means[best].astype(float)
-        sums = _one_hot(_augment_means(prev[best].astype(float)) @ XaT) @ Xa  # (k, d+1)
+        mean = means[best].astype(float) + mu
+        sums = _one_hot(_augment_means(prev[best].astype(float) + mu) @ XaT) @ Xa  # (k, d+1)
         full = sums[:, d] > 0.0
         mean[full] = sums[full, :d] / sums[full, d:]
         H = _one_hot(_augment_means(mean) @ XaT)  # eq. 7 for the final means

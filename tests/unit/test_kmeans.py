@@ -258,3 +258,94 @@ def test_kmeans_plus_plus_seeds_are_distinct_points():
         idx = [int(np.flatnonzero(np.all(X == c, axis=1))[0]) for c in s]
         assert len(set(idx)) == 5
     np.testing.assert_array_equal(seeds, kmeans_plus_plus(X, 5, 7, np.random.default_rng(0)))
+
+
+def _seeds_of(k, n_init, seed, X):
+    """The k-means++ seeds ``KMeans(k, n_init=n_init, random_state=seed).fit(X)`` starts from."""
+    XaT32 = np.vstack([(X - X.mean(axis=0)).T, np.ones(X.shape[0])]).astype(np.float32)
+    km = KMeans(k, n_init=n_init, random_state=seed)
+    return km._initial_means(X, XaT32, np.random.default_rng(seed))
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+@pytest.mark.parametrize("k", [2, 3, 5])
+def test_batched_restarts_match_one_at_a_time(k, seed):
+    # The n_init restarts run as one batch; each must end where it ends alone from the same seed,
+    # and the batch must keep the best of them.
+    rng = np.random.default_rng(20 + seed)
+    X = laser_like(rng, [(1.0, 0.3), (0.8, -0.4), (1.3, 0.0), (0.6, 0.1), (1.6, -0.5)])
+    batched = KMeans(k, n_init=8, random_state=seed).fit(X)
+    seeds = _seeds_of(k, 8, seed, X)
+    assert seeds.shape == (8, k, 2)
+    singles = [KMeans(k, init=s, n_init=1).fit(X) for s in seeds]
+    best = min(m.inertia_ for m in singles)
+    assert batched.inertia_ == pytest.approx(best, rel=1e-6)
+    same = [
+        m
+        for m in singles
+        if np.array_equal(m.labels_, batched.labels_)
+        and np.allclose(m.cluster_centers_, batched.cluster_centers_, rtol=0, atol=1e-12)
+    ]
+    assert same, "the batch's result is none of the restarts' own results"
+    assert batched.inertia_ == pytest.approx(same[0].inertia_, rel=1e-12)
+    assert batched.n_iter_ in [m.n_iter_ for m in same]
+
+
+def test_restart_converging_early_while_others_continue():
+    from nao_teach.perception.kmeans import _lloyd
+
+    rng = np.random.default_rng(7)
+    X = laser_like(rng, [(1.0, 0.3), (0.8, -0.4), (1.3, 0.0)])
+    truth = KMeans(3, n_init=10, random_state=0).fit(X)
+    init = np.stack(
+        [
+            truth.cluster_centers_,  # already converged: leaves the batch after round 1
+            X[[0, 1, 2]],  # three points of one arc: several rounds
+            X[[0, 30, 31]],
+        ]
+    )
+    XaT32 = np.vstack([X.T, np.ones(X.shape[0])]).astype(np.float32)
+    Xa32 = XaT32.T.copy()
+    limit = 1e-4 * X.var(axis=0).mean()
+    means, prev, n_iter = _lloyd(X, Xa32, XaT32, init, 100, limit)
+    assert n_iter[0] == 1 and n_iter[1] > 2 and n_iter[2] > 1
+    for b in range(3):  # the same rounds and means as the restart alone
+        m1, p1, i1 = _lloyd(X, Xa32, XaT32, init[b : b + 1], 100, limit)
+        assert i1[0] == n_iter[b]
+        np.testing.assert_allclose(m1[0], means[b], rtol=0, atol=1e-6)
+        np.testing.assert_allclose(p1[0], prev[b], rtol=0, atol=1e-6)
+    # and through the public class: each restart alone reports the batch's rounds
+    for b in range(3):
+        assert KMeans(3, init=init[b], n_init=1).fit(X).n_iter_ == n_iter[b]
+    # a restart stopped by max_iter reports its last means and the ones before them
+    means2, prev2, n_iter2 = _lloyd(X, Xa32, XaT32, init, 2, limit)
+    assert n_iter2.tolist() == [1, 2, 2]
+    np.testing.assert_allclose(means2[0], means[0], rtol=0, atol=1e-6)
+    one, _, _ = _lloyd(X, Xa32, XaT32, init, 1, limit)
+    np.testing.assert_allclose(prev2[1:], one[1:], rtol=0, atol=1e-6)
+
+
+def test_float32_rounds_finish_in_float64():
+    # The rounds run in float32; the returned means are still the float64 centroids of the
+    # final assignment (eq. 8), far off the origin too (where float32 has ~1e-6 m resolution).
+    rng = np.random.default_rng(3)
+    X = laser_like(rng, [(1.0, 0.3), (0.8, -0.4), (1.3, 0.0)]) + [40.0, -25.0]
+    km = KMeans(3, n_init=4, random_state=1).fit(X)
+    means, counts = update_means(X, km.labels_, 3)
+    assert counts.min() > 0
+    np.testing.assert_allclose(km.cluster_centers_, means, rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(km.labels_, assign_to_nearest_mean(X, km.cluster_centers_))
+    sk = pytest.importorskip("sklearn.cluster")
+    ref = sk.KMeans(3, n_init=4, random_state=1).fit(X)
+    assert km.inertia_ <= ref.inertia_ * 1.001
+
+
+def test_seeding_close_points_is_not_too_few_distinct():
+    # Points 1e-4 m apart are distinct: the float32 seeding gives them weight 0 (within its
+    # rounding guard) but the float64 retry must still seed them rather than raise.
+    X = np.array([[3.0, 4.0], [3.0001, 4.0], [3.0, 4.0001], [3.0001, 4.0001]])
+    km = KMeans(4, n_init=2, random_state=0).fit(X)
+    assert sorted(map(tuple, km.cluster_centers_.round(6).tolist())) == sorted(
+        map(tuple, X.round(6).tolist())
+    )
+    assert km.inertia_ == pytest.approx(0.0, abs=1e-20)
