@@ -10,7 +10,10 @@ scikit-learn's fixed cost per call and per restart (validation, thread pools) do
 ``n_init`` restarts run *together* as one batch of arrays — the assignment of every point of
 every restart is one matrix product and one element-wise minimum, the sums of eq. 8 another
 product — and restarts leave the batch as soon as they converge (benchmarks/bench_perception.py
-measures it beside scikit-learn).
+measures it beside scikit-learn). At this size a pass over the batch costs about as much as a
+numpy call, so the seeding and the rounds run in float32 (half the bytes a pass) on the points
+relative to their mean; the winning restart is finished in float64 (its means are recomputed as
+the exact centroids of its last assignment, its labels and inertia in float64).
 """
 
 from __future__ import annotations
