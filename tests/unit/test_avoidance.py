@@ -153,11 +153,11 @@ def test_state_machine_sequence():
     assert beh.triggers == 0 and beh.total_triggers == 1
 
 
-def test_dead_end_reports_stuck():
-    # Surrounded: every direction is blocked, the behaviour must say so instead of spinning.
+def _boxed_in(config: AvoidanceConfig) -> StopAndTurn:
+    """Drive a reflex for up to 40 s inside a ring of 16 posts at 0.4 m; return it."""
     ang = np.linspace(0, 2 * np.pi, 16, endpoint=False)
     circles = np.stack([0.4 * np.cos(ang), 0.4 * np.sin(ang), np.full(16, 0.1)], axis=1)
-    beh = StopAndTurn(AvoidanceConfig(max_triggers=3))
+    beh = StopAndTurn(config)
     X = np.zeros(3)
     for _ in range(400):
         l, r = _sonar(X, circles)
@@ -165,7 +165,12 @@ def test_dead_end_reports_stuck():
         X = compose(X, np.array(cmd) * 0.1)
         if beh.stuck:
             break
-    assert beh.stuck
+    return beh
+
+
+def test_dead_end_reports_stuck():
+    # Surrounded: every direction is blocked, the behaviour must say so instead of spinning.
+    assert _boxed_in(AvoidanceConfig(max_triggers=3)).stuck
 
 
 def _turn_in_place(beh, sonar_of_heading, th0=0.0, dth=0.05, n=200):
@@ -289,17 +294,7 @@ def test_new_settings_bad_input():
 
 def test_dead_end_reports_stuck_with_side_memory():
     # The memory must not hide a box: surrounded, it still reports itself stuck.
-    ang = np.linspace(0, 2 * np.pi, 16, endpoint=False)
-    circles = np.stack([0.4 * np.cos(ang), 0.4 * np.sin(ang), np.full(16, 0.1)], axis=1)
-    beh = StopAndTurn(AvoidanceConfig(max_triggers=3, side_memory=1.0))
-    X = np.zeros(3)
-    for _ in range(400):
-        l, r = _sonar(X, circles)
-        cmd = beh.step(l, r, X) or (0.1, 0.0, 0.0)
-        X = compose(X, np.array(cmd) * 0.1)
-        if beh.stuck:
-            break
-    assert beh.stuck
+    assert _boxed_in(AvoidanceConfig(max_triggers=3, side_memory=1.0)).stuck
 
 
 # ------------------------------------------------------------------------ in the simulator
