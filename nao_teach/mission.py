@@ -12,11 +12,14 @@ Every control period ``T`` (0.1 s, the laser's rate)::
     move; stop at the goal (or after the last landmark) — or with a clear report when the
     time/step budget runs out or the robot is boxed in, never an endless walk.
 
-Beyond the paper, both switchable in :class:`MissionConfig`: the walk's systematic error is
-learned online while two landmarks fix the pose (:class:`OdometryCalibration`), and straight
-walls of known direction update the heading (with one landmark in view the heading is not
-observable, and a NAO's walk curves). Without them the office scenario's map drifts by tens of
-centimetres; with them the targets hold there too (``benchmarks/bench_mission.py``).
+Beyond the paper, both switchable in :class:`MissionConfig`: the walk's systematic errors
+(stride scale, sideways creep, heading drift, turn scale) are states of the filter
+(``walk_bias_states``, :func:`walk_bias_jacobian`), and straight walls of known direction update
+the heading (with one landmark in view the heading is not observable, and a NAO's walk curves).
+Without the walls the office scenario's map drifts by tens of centimetres; with both the
+targets hold there too, the NEES inside its χ² bounds (``benchmarks/bench_mission.py``). The
+noise models are the simulator's, measured (``tests/integration/test_mission_noise.py``); on a
+real NAO start from :data:`ROBOT_NOISE`.
 
 The robot is driven only through :class:`nao_teach.robot.Robot` over the session, so the same
 code runs on the simulator and on a real NAO; the true pose is read from ``NaoTeachSim`` only
@@ -558,7 +561,9 @@ def known_radius_measurement(
     The centre is fitted with the landmark's known ``radius`` [m]
     (:func:`~nao_teach.perception.objects.fit_circle_known_radius`: neither the arc-centroid
     bias nor a free fit's noise bias, which pulls the centre toward the robot), and ``R`` is
-    the spread of the points over n plus the noise floor of ``config.objects``.
+    that fit's least-squares covariance from the beams' range noise ``σ_b`` (``laser_sigma``;
+    :func:`~nao_teach.perception.objects.known_radius_center_cov`), propagated to
+    range–bearing, plus the noise floor of ``config.objects``.
 
     With ``shape_residual_in_r``, a landmark that is not the assumed circle (a box) leaves
     residuals about the fitted circle beyond the beams' own noise ``σ_b`` (``laser_sigma``):
