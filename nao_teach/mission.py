@@ -104,6 +104,10 @@ def fast_mode() -> bool:
 # ------------------------------------------------------------------------------ settings
 
 
+def _is_number(v) -> bool:
+    return isinstance(v, int | float | np.integer | np.floating) and not isinstance(v, bool)
+
+
 def _finite_positive(v) -> bool:
     """True if ``v`` is a finite real number > 0 (False for NaN, inf, non-numbers)."""
     try:
@@ -253,6 +257,24 @@ class MissionConfig:
             )
         if self.max_steps is not None and not self.max_steps > 0:
             raise ValueError(f"MissionConfig.max_steps: must be > 0, got {self.max_steps}")
+        # Noise levels: a NaN or a negative one would give a silently broken filter.
+        noise = [n for n in self.__dataclass_fields__ if n.startswith("odo_")]
+        noise += ["camera_bearing_sigma", "camera_range_frac"]
+        for name in noise:
+            v = getattr(self, name)
+            if not (_is_number(v) and math.isfinite(v) and v >= 0):
+                raise ValueError(f"MissionConfig.{name}: must be a finite number >= 0, got {v!r}")
+        for name, n in (("laser_sigma", 2), ("pose_sigma0", 3)):
+            v = getattr(self, name)
+            ok = len(v) == n if isinstance(v, tuple | list) else False
+            if not (ok and all(_is_number(a) and math.isfinite(a) and a >= 0 for a in v)):
+                raise ValueError(
+                    f"MissionConfig.{name}: must be {n} finite numbers >= 0, got {v!r}"
+                )
+        if not _finite_positive(self.sigma_wall):
+            raise ValueError(
+                f"MissionConfig.sigma_wall: must be finite and > 0 rad, got {self.sigma_wall!r}"
+            )
 
 
 @dataclass(frozen=True)

@@ -192,3 +192,21 @@ def test_robot_noise_is_the_conservative_side():
         runs[name] = r
     assert runs["robot"].metrics["nees_mean"] < runs["sim"].metrics["nees_mean"]
     assert np.median(runs["robot"].est_cov[:, 0, 0]) > np.median(runs["sim"].est_cov[:, 0, 0])
+
+
+@pytest.mark.parametrize(
+    ("field", "bad"),
+    [
+        ("odo_white_frac", -0.01),
+        ("odo_xy_per_step", float("nan")),
+        ("odo_lateral_per_m", "0.04"),
+        ("camera_bearing_sigma", float("inf")),
+        ("laser_sigma", (0.005,)),
+        ("laser_sigma", (0.005, -1.0)),
+        ("pose_sigma0", (1e-3, 1e-3)),
+        ("sigma_wall", 0.0),
+    ],
+)
+def test_bad_noise_settings_name_the_field(field, bad):
+    with pytest.raises(ValueError, match=f"MissionConfig.{field}"):
+        MissionConfig(**{field: bad})
