@@ -659,6 +659,7 @@ class World:
         self._steps = 0
         self._acc = 0.0
         self._v_R = (0.0, 0.0, 0.0)
+        self._v_kicked = (0.0, 0.0, 0.0)  # the command last given to the body itself
         self._last_sep: dict[int, float] = {}
         #: bumped whenever anything may have moved; keys :meth:`memo`
         self.version = 0
@@ -866,6 +867,15 @@ class World:
         # pymunk attribute writes are slow (Python-level __setattr__): write only on change
         if wz != self._ctrl_w:
             ctrl.angular_velocity = self._ctrl_w = wz
+        if self._v_R != self._v_kicked:
+            # A new command: give the body its velocity now. pymunk moves a body before it
+            # solves the joints, so through the joints alone the body would lag the command by
+            # one step (2 mm at 0.1 m/s, 6 mrad turning at 0.3 rad/s) while odometry does not.
+            # Contacts still stop it; the joints' limited force still holds it afterwards.
+            c, s = math.cos(body.angle), math.sin(body.angle)
+            _set_velocity(body, (c * vx - s * vy, s * vx + c * vy))
+            body.angular_velocity = wz
+            self._v_kicked = self._v_R
         last = self._ctrl_key
         for _ in range(n):
             # the body velocity is held in R: turn it into W whenever the heading changed
@@ -921,6 +931,7 @@ class World:
             b.position, b.angle = (x, y), th
             b.velocity, b.angular_velocity = (0.0, 0.0), 0.0
         self._ctrl_w, self._ctrl_key = 0.0, None
+        self._v_kicked = (0.0, 0.0, 0.0)  # the body stands: the held command is given anew
         self.space.reindex_shapes_for_body(self.robot_body)
         self.version += 1
 

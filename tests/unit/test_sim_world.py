@@ -399,12 +399,18 @@ def test_true_pose_follows_body_velocity():
     w = World("aisl_lab_no_obstacle")
     w.set_body_velocity([0.1, 0.0, 0.0])
     w.step(5.0)
-    # 0.5 m in 5 s, less one physics step (2 mm) while the joints bring the body up to speed
-    assert w.true_pose() == pytest.approx([0.798, 0.0, 0.0], abs=1e-4)
+    # 0.5 m in 5 s from the start x = 0.3: the body takes the new velocity at once (without
+    # the kick it lagged one physics step, 2 mm, behind the odometry)
+    assert w.true_pose() == pytest.approx([0.8, 0.0, 0.0], abs=1e-4)
     w.set_body_velocity([0.0, 0.0, 0.5])
     w.step(2 * math.pi)  # half a turn at 0.5 rad/s
-    # 314 steps of 0.02 s = 6.28 s, less the one-step lag: 0.5 * 6.26 = 3.13 rad
-    assert abs(w.true_pose()[2]) == pytest.approx(3.13, abs=1e-3)
+    # 314 steps of 0.02 s = 6.28 s: 0.5 * 6.28 = 3.14 rad (the lag cost 0.01 rad)
+    assert abs(w.true_pose()[2]) == pytest.approx(3.14, abs=1e-3)
+    # and it stops at once: a stop does not coast one more step
+    w.set_body_velocity([0.0, 0.0, 0.0])
+    before = w.true_pose()
+    w.step(0.1)
+    np.testing.assert_allclose(w.true_pose(), before, atol=1e-9)
     assert w.collisions == 0 and w.objects_moved() == 0
 
 
