@@ -43,6 +43,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from nao_teach.checks import is_finite_real
 from nao_teach.control.avoidance import (
     AvoidanceConfig,
     StopAndTurn,
@@ -102,10 +103,6 @@ def fast_mode() -> bool:
 
 
 # ------------------------------------------------------------------------------ settings
-
-
-def _is_number(v) -> bool:
-    return isinstance(v, int | float | np.integer | np.floating) and not isinstance(v, bool)
 
 
 def _finite_positive(v) -> bool:
@@ -262,12 +259,12 @@ class MissionConfig:
         noise += ["camera_bearing_sigma", "camera_range_frac"]
         for name in noise:
             v = getattr(self, name)
-            if not (_is_number(v) and math.isfinite(v) and v >= 0):
+            if not (is_finite_real(v) and v >= 0):
                 raise ValueError(f"MissionConfig.{name}: must be a finite number >= 0, got {v!r}")
         for name, n in (("laser_sigma", 2), ("pose_sigma0", 3)):
             v = getattr(self, name)
             ok = len(v) == n if isinstance(v, tuple | list) else False
-            if not (ok and all(_is_number(a) and math.isfinite(a) and a >= 0 for a in v)):
+            if not (ok and all(is_finite_real(a) and a >= 0 for a in v)):
                 raise ValueError(
                     f"MissionConfig.{name}: must be {n} finite numbers >= 0, got {v!r}"
                 )

@@ -29,9 +29,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from nao_teach.checks import is_finite_real as _is_num
+from nao_teach.checks import real as _real
 from nao_teach.geometry import compose, wrap_angle
 
-from .world import World, _is_num, _real
+from .world import World
 
 __all__ = ["WalkLimits", "WalkErrorModel", "SimNao"]
 

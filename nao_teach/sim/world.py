@@ -26,7 +26,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import numbers
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -37,6 +36,9 @@ from typing import Any
 import numpy as np
 import pymunk
 from numpy.typing import NDArray
+
+from nao_teach.checks import is_finite_real as _is_num
+from nao_teach.checks import real as _real
 
 __all__ = [
     "ROBOT_RADIUS",
@@ -258,31 +260,6 @@ class Scenario:
 
 
 # --------------------------------------------------------------------------------- parsing
-
-
-def _real(v: Any) -> float | None:
-    """``v`` as a float if it is a real number, else None; NaN and ±inf pass (checked by callers).
-
-    Real: anything :class:`numbers.Real` -- ``int``, ``float``, numpy integers and floatings,
-    ``Fraction`` -- or a 0-d numpy array of an integer/floating dtype. Not real: ``bool`` (a
-    Python ``int``; numpy's ``bool_`` is no ``numbers.Real``), strings, sequences. An int too
-    large for a float becomes ±inf, so it fails the finiteness checks instead of raising
-    ``OverflowError``.
-    """
-    if isinstance(v, np.ndarray) and v.ndim == 0 and v.dtype.kind in "iuf":
-        v = v.item()
-    if isinstance(v, bool) or not isinstance(v, numbers.Real):
-        return None
-    try:
-        return float(v)
-    except OverflowError:
-        return math.inf if v > 0 else -math.inf
-
-
-def _is_num(v: Any) -> bool:
-    """True for one finite real number (see :func:`_real`)."""
-    f = _real(v)
-    return f is not None and math.isfinite(f)
 
 
 def _real3(v: Any) -> tuple[float, float, float] | None:
