@@ -518,7 +518,7 @@ def perceive(
         ``obstacles`` and also ``id=None`` measurements (for nearest-neighbour tracking).
         ``walls``: straight wall pieces (:func:`wall_directions`, beyond the paper).
     """
-    from nao_teach.perception.fusion import FusionConfig, PerceptionConfig, fuse, scan_objects
+    from nao_teach.perception.fusion import PerceptionConfig, fuse, scan_objects
     from nao_teach.perception.scan import Scan, segment
 
     cfg = config or MissionConfig()
@@ -535,8 +535,7 @@ def perceive(
         pcfg = PerceptionConfig(
             max_object_size=cfg.max_object_size,
             objects=cfg.objects,
-            fusion=FusionConfig(landmark_radius={d.id: 0.5 * float(mark_size(d.id)) for d in dets}),
-        )
+        )  # no landmark radii for fuse: known_radius_measurement refits each match once
         walls = wall_directions(scan.points, segment(scan, pcfg.segment))
         objs = scan_objects(scan, [d.bearing for d in dets] if dets else None, pcfg)
         # Objects at the edge of the opening angle are cut by it: their centre is biased.
@@ -547,9 +546,10 @@ def perceive(
             a = np.arctan2(o.points[:, 1], o.points[:, 0])
             return bool(a.min() > lo and a.max() < hi)
 
-        meas, rest = fuse(dets, [o for o in objs if inside(o)], pcfg.fusion, cfg.objects)
-        for m in meas:
-            o = min(objs, key=lambda o: abs(float(wrap_angle(o.bearing - m.bearing))))
+        candidates = [o for o in objs if inside(o)]
+        meas, rest = fuse(dets, candidates, pcfg.fusion, cfg.objects)
+        for m in meas:  # m carries its object's bearing exactly
+            o = min(candidates, key=lambda o: abs(float(wrap_angle(o.bearing - m.bearing))))
             z, R = known_radius_measurement(o.points, 0.5 * float(mark_size(m.id)), cfg)
             out.append(Measurement(int(m.id), z, R))
         for o in rest:
@@ -703,6 +703,12 @@ class _SLAM:
     def walk_bias(self) -> Array | None:
         """The estimated walk biases (:data:`WALK_BIAS_NAMES`), or None without bias states."""
         return self.x[3 : 3 + self.n_bias].copy() if self.n_bias else None
+
+    @property
+    def walk_bias_cov(self) -> Array | None:
+        """Their covariance (n_bias, n_bias), or None without bias states."""
+        b = slice(3, 3 + self.n_bias)
+        return self.P[b, b].copy() if self.n_bias else None
 
     def _innovation(self, z: Array, j: int, R: Array) -> tuple[Array, Array]:
         z_hat, H = ekf_slam.observe(self.x, j)
@@ -1145,7 +1151,7 @@ def run_mission(
         nis=slam.nis,
         min_clearance=min_clear,
         walk_bias=slam.walk_bias,
-        walk_bias_cov=slam.P[3:7, 3:7].copy() if slam.n_bias else None,
+        walk_bias_cov=slam.walk_bias_cov,
     )
     result.metrics = mission_metrics(result)
     if record_scans:
