@@ -362,7 +362,7 @@ def test_run_kalman_matches_filterpy():
     H = np.array([[1.0, 0.0]])
     Q, R = np.diag([1e-4, 1e-3]), np.array([[0.01]])
     zs = np.random.default_rng(0).normal(size=30).cumsum() * 0.1
-    xs, Ps = vwid.run_kalman(
+    args = (
         lambda x, P, F, Q: ekf.predict(x, P, F @ x, F, Q),
         lambda x, P, z, H, R: ekf.update(x, P, z, H @ x, H, R)[:2],
         zs,
@@ -373,6 +373,7 @@ def test_run_kalman_matches_filterpy():
         np.zeros(2),
         np.eye(2),
     )
+    xs, Ps = vwid.run_kalman(*args)
     kf = filterpy.KalmanFilter(dim_x=2, dim_z=1)
     kf.x, kf.P, kf.F, kf.H, kf.Q, kf.R = np.zeros(2), np.eye(2), F, H, Q, R
     ref = []
@@ -381,18 +382,7 @@ def test_run_kalman_matches_filterpy():
         kf.update(np.array([z]))
         ref.append(kf.x.copy())
     assert xs == pytest.approx(np.array(ref), abs=1e-10)
-    est, var = vwid.run_kalman(
-        lambda x, P, F, Q: ekf.predict(x, P, F @ x, F, Q),
-        lambda x, P, z, H, R: ekf.update(x, P, z, H @ x, H, R)[:2],
-        zs,
-        F,
-        H,
-        Q,
-        R,
-        np.zeros(2),
-        np.eye(2),
-        component=0,
-    )
+    est, var = vwid.run_kalman(*args, component=0)
     assert est == pytest.approx(xs[:, 0]) and var == pytest.approx(Ps[:, 0, 0])
 
 
