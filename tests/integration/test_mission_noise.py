@@ -25,6 +25,7 @@ from nao_teach.mission import (
     perceive,
     run_mission,
     walk_bias_jacobian,
+    walk_bias_prior,
 )
 from nao_teach.naoqi.services import SimSession
 from nao_teach.robot import Robot
@@ -96,7 +97,7 @@ def test_walk_biases_are_learned_consistently():
     # consistent: inside the 99.9 % χ² ellipsoid of its own covariance (4 dof) ...
     assert e @ np.linalg.solve(r.walk_bias_cov, e) < chi2.ppf(0.999, 4), (e, truth)
     # ... and informative: far tighter than the prior it started from
-    prior = np.square([c for c in (0.05, 0.04, 0.12, 0.05)])
+    prior = np.square(walk_bias_prior(MissionConfig()))
     assert np.all(np.diag(r.walk_bias_cov) < 0.05 * prior)
     assert abs(e[2]) < 0.25 * abs(truth[2])  # the heading drift, -0.08 rad/m here
 
