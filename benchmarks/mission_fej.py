@@ -4,8 +4,20 @@ For each of (wall_heading, fej) in {off, on}²: 20 seeds of ``run_mission`` on `
 without its obstacles; the mean NEES over the seeds against the two-sided 95 % χ² band of an
 average of 3-dof NEES, the share of seeds whose true final position is within 0.10 m of the
 goal, the median and worst goal error and the mean estimation RMSE. Not a ``bench_*`` file:
-80 missions take ~6 CPU minutes. ``python benchmarks/mission_fej.py [n_seeds] [--no-wall]``
-(``--no-wall``: only the tour without wall-heading updates, half the time).
+80 missions take ~6 CPU minutes. ``python benchmarks/mission_fej.py [n_seeds] [--no-wall]
+[--known-map]`` (``--no-wall``: only the tour without wall-heading updates, half the time).
+
+``--known-map``: an information bound. The same missions, but the filter starts with every
+landmark at its true position with no uncertainty (in the state, so that unlabelled laser
+objects are still matched to them): the map is known, not estimated, and nothing else changes
+(sensors, association, controller). No SLAM filter on the same data has more information than
+this one, so a goal it misses is out of reach of any SLAM filter on this tour, consistent or not.
+
+``--ideal``: the "ideal EKF" of the consistency literature (Huang, Mourikis & Roumeliotis,
+IJRR 2010, sec. 6): EKF-SLAM whose Jacobians are evaluated at the true poses and the true
+landmark positions (the estimate still gives the means and the predicted measurements). It is
+not realisable, but it is consistent and close to the best an EKF-SLAM can do with these data:
+what it misses, no linearisation rule (FEJ, OC-EKF) can reach.
 """
 
 from __future__ import annotations
@@ -17,24 +29,100 @@ import time
 import numpy as np
 from scipy.stats import chi2
 
-from nao_teach.mission import MissionConfig, run_mission
+from nao_teach.estimation import ekf_slam
+from nao_teach.estimation.ekf_slam import FilterSteps
+from nao_teach.mission import MissionConfig, MissionRun
 from nao_teach.naoqi.services import SimSession
 from nao_teach.sim.world import load_scenario
 
 
-def measure(n_seeds: int = 20, walls: tuple[bool, ...] = (False, True)) -> list[dict]:
+def seed_true_map(run: MissionRun) -> None:
+    """Put every landmark of ``run``'s scenario in its filter at the true position, exact.
+
+    Uses the filter's own landmark insertion (so that its bookkeeping is the one SLAM uses),
+    then sets the landmark's mean to the truth and its rows and columns of P to zero but a
+    1e-12 m² diagonal: no error and no correlation with the pose.
+    """
+    f = run.slam.f
+    X = f.pose
+    for lm in run.scen.landmarks:
+        m = np.asarray(lm.shape.center, dtype=float)
+        d = m - X[:2]
+        z = np.array([np.hypot(*d), np.arctan2(d[1], d[0]) - X[2]])
+        f._add(int(lm.id), z, np.eye(2) * 1e-12)
+        f._x[-2:] = m
+        f._P[-2:, :] = 0.0
+        f._P[:, -2:] = 0.0
+        f._P[-2:, -2:] = np.eye(2) * 1e-12
+        f._m_first[-1] = m
+
+
+def ideal_steps(run: MissionRun) -> FilterSteps:
+    """The package's ex05 steps, with the FEJ hooks linearising at the truth (``--ideal``)."""
+    f, sim = run.slam.f, run.sim
+    slots = 0 if f.extra is None else f.extra.size // 2  # extra states ride in landmark slots
+    true_map = {int(lm.id): np.asarray(lm.shape.center, dtype=float) for lm in run.scen.landmarks}
+    truth = {"prev": np.asarray(sim.getTruePose(), dtype=float)}
+
+    def predict(x, P, delta_R, Q, pose_lin):
+        now = np.asarray(sim.getTruePose(), dtype=float)
+        prev, truth["prev"] = truth["prev"], now
+        x_new, P_new = ekf_slam.predict_odometry(x, P, delta_R, Q)
+        # undo the textbook F_x's heading column, then apply the one at the true poses
+        F_est = np.eye(x.size)
+        F_est[:3, :3] = ekf_slam.jacobians_odometry(x[:3], delta_R)[0]
+        F_true = np.eye(x.size)
+        F_true[0, 2] = -(now[1] - prev[1])
+        F_true[1, 2] = now[0] - prev[0]
+        c, s_ = np.cos(x[2]), np.sin(x[2])
+        G = np.zeros((x.size, 3))
+        G[:3] = [[c, -s_, 0.0], [s_, c, 0.0], [0.0, 0.0, 1.0]]
+        P_ideal = F_true @ P @ F_true.T + G @ Q @ G.T
+        return x_new, 0.5 * (P_ideal + P_ideal.T)
+
+    def observe(x, j, pose_lin, m_first):
+        lid = f._index_to_id[j - slots]
+        x_lin = np.array(x, dtype=float)
+        x_lin[:3] = sim.getTruePose()
+        x_lin[3 + 2 * j : 5 + 2 * j] = true_map.get(lid, m_first)
+        return ekf_slam.observe(x, j)[0], ekf_slam.observe(x_lin, j)[1]
+
+    return FilterSteps(
+        ekf_slam.predict_odometry, ekf_slam.update, ekf_slam.add_landmark, predict, observe
+    )
+
+
+def _mission(scen, seed: int, cfg: MissionConfig, known_map: bool, ideal: bool = False):
+    session = SimSession(scen, seed=seed)
+    run = MissionRun(session, scenario=scen, config=cfg, seed=seed)
+    if known_map:
+        seed_true_map(run)
+    if ideal:
+        run.slam.f.steps = ideal_steps(run)
+        run.slam.f._fej = True
+    while run.step():
+        pass
+    m = run.finish().metrics
+    session.close()
+    return m
+
+
+def measure(
+    n_seeds: int = 20,
+    walls: tuple[bool, ...] = (False, True),
+    known_map: bool = False,
+    ideal: bool = False,
+) -> list[dict]:
     scen = load_scenario("office").without_obstacles()
     lo, hi = chi2.ppf([0.025, 0.975], df=3 * n_seeds) / n_seeds
     out = []
     for wall in walls:
-        for fej in (False, True):
+        for fej in (True,) if ideal else (False, True):
             t0 = time.process_time()
             nees, goal, rmse = [], [], []
             for seed in range(n_seeds):
-                session = SimSession(scen, seed=seed)
                 cfg = MissionConfig(wall_heading=wall, fej=fej)
-                m = run_mission(session, scenario=scen, config=cfg, seed=seed).metrics
-                session.close()
+                m = _mission(scen, seed, cfg, known_map, ideal)
                 nees.append(m["nees_mean"])
                 goal.append(m["goal_error_m"])
                 rmse.append(m["estimation_rmse_m"])
@@ -42,6 +130,8 @@ def measure(n_seeds: int = 20, walls: tuple[bool, ...] = (False, True)) -> list[
                 {
                     "wall_heading": wall,
                     "fej": fej,
+                    "known_map": known_map,
+                    "ideal": ideal,
                     "nees_mean": float(np.mean(nees)),
                     "band": [float(lo), float(hi)],
                     "inside": bool(lo <= np.mean(nees) <= hi),
@@ -57,5 +147,10 @@ def measure(n_seeds: int = 20, walls: tuple[bool, ...] = (False, True)) -> list[
 
 
 if __name__ == "__main__":
-    args = [a for a in sys.argv[1:] if a != "--no-wall"]
-    measure(int(args[0]) if args else 20, (False,) if "--no-wall" in sys.argv else (False, True))
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    measure(
+        int(args[0]) if args else 20,
+        (False,) if "--no-wall" in sys.argv else (False, True),
+        known_map="--known-map" in sys.argv,
+        ideal="--ideal" in sys.argv,
+    )
