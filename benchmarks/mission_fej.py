@@ -13,11 +13,6 @@ objects are still matched to them): the map is known, not estimated, and nothing
 (sensors, association, controller). No SLAM filter on the same data has more information than
 this one, so a goal it misses is out of reach of any SLAM filter on this tour, consistent or not.
 
-``--ideal``: the "ideal EKF" of the consistency literature (Huang, Mourikis & Roumeliotis,
-IJRR 2010, sec. 6): EKF-SLAM whose Jacobians are evaluated at the true poses and the true
-landmark positions (the estimate still gives the means and the predicted measurements). It is
-not realisable, but it is consistent and close to the best an EKF-SLAM can do with these data:
-what it misses, no linearisation rule (FEJ, OC-EKF) can reach.
 """
 
 from __future__ import annotations
@@ -29,8 +24,6 @@ import time
 import numpy as np
 from scipy.stats import chi2
 
-from nao_teach.estimation import ekf_slam
-from nao_teach.estimation.ekf_slam import FilterSteps
 from nao_teach.mission import MissionConfig, MissionRun
 from nao_teach.naoqi.services import SimSession
 from nao_teach.sim.world import load_scenario
@@ -57,49 +50,11 @@ def seed_true_map(run: MissionRun) -> None:
         f._m_first[-1] = m
 
 
-def ideal_steps(run: MissionRun) -> FilterSteps:
-    """The package's ex05 steps, with the FEJ hooks linearising at the truth (``--ideal``)."""
-    f, sim = run.slam.f, run.sim
-    slots = 0 if f.extra is None else f.extra.size // 2  # extra states ride in landmark slots
-    true_map = {int(lm.id): np.asarray(lm.shape.center, dtype=float) for lm in run.scen.landmarks}
-    truth = {"prev": np.asarray(sim.getTruePose(), dtype=float)}
-
-    def predict(x, P, delta_R, Q, pose_lin):
-        now = np.asarray(sim.getTruePose(), dtype=float)
-        prev, truth["prev"] = truth["prev"], now
-        x_new, P_new = ekf_slam.predict_odometry(x, P, delta_R, Q)
-        # undo the textbook F_x's heading column, then apply the one at the true poses
-        F_est = np.eye(x.size)
-        F_est[:3, :3] = ekf_slam.jacobians_odometry(x[:3], delta_R)[0]
-        F_true = np.eye(x.size)
-        F_true[0, 2] = -(now[1] - prev[1])
-        F_true[1, 2] = now[0] - prev[0]
-        c, s_ = np.cos(x[2]), np.sin(x[2])
-        G = np.zeros((x.size, 3))
-        G[:3] = [[c, -s_, 0.0], [s_, c, 0.0], [0.0, 0.0, 1.0]]
-        P_ideal = F_true @ P @ F_true.T + G @ Q @ G.T
-        return x_new, 0.5 * (P_ideal + P_ideal.T)
-
-    def observe(x, j, pose_lin, m_first):
-        lid = f._index_to_id[j - slots]
-        x_lin = np.array(x, dtype=float)
-        x_lin[:3] = sim.getTruePose()
-        x_lin[3 + 2 * j : 5 + 2 * j] = true_map.get(lid, m_first)
-        return ekf_slam.observe(x, j)[0], ekf_slam.observe(x_lin, j)[1]
-
-    return FilterSteps(
-        ekf_slam.predict_odometry, ekf_slam.update, ekf_slam.add_landmark, predict, observe
-    )
-
-
-def _mission(scen, seed: int, cfg: MissionConfig, known_map: bool, ideal: bool = False):
+def _mission(scen, seed: int, cfg: MissionConfig, known_map: bool):
     session = SimSession(scen, seed=seed)
     run = MissionRun(session, scenario=scen, config=cfg, seed=seed)
     if known_map:
         seed_true_map(run)
-    if ideal:
-        run.slam.f.steps = ideal_steps(run)
-        run.slam.f._fej = True
     while run.step():
         pass
     m = run.finish().metrics
@@ -111,18 +66,17 @@ def measure(
     n_seeds: int = 20,
     walls: tuple[bool, ...] = (False, True),
     known_map: bool = False,
-    ideal: bool = False,
 ) -> list[dict]:
     scen = load_scenario("office").without_obstacles()
     lo, hi = chi2.ppf([0.025, 0.975], df=3 * n_seeds) / n_seeds
     out = []
     for wall in walls:
-        for fej in (True,) if ideal else (False, True):
+        for fej in (False, True):
             t0 = time.process_time()
             nees, goal, rmse = [], [], []
             for seed in range(n_seeds):
                 cfg = MissionConfig(wall_heading=wall, fej=fej)
-                m = _mission(scen, seed, cfg, known_map, ideal)
+                m = _mission(scen, seed, cfg, known_map)
                 nees.append(m["nees_mean"])
                 goal.append(m["goal_error_m"])
                 rmse.append(m["estimation_rmse_m"])
@@ -131,7 +85,6 @@ def measure(
                     "wall_heading": wall,
                     "fej": fej,
                     "known_map": known_map,
-                    "ideal": ideal,
                     "nees_mean": float(np.mean(nees)),
                     "band": [float(lo), float(hi)],
                     "inside": bool(lo <= np.mean(nees) <= hi),
@@ -152,5 +105,4 @@ if __name__ == "__main__":
         int(args[0]) if args else 20,
         (False,) if "--no-wall" in sys.argv else (False, True),
         known_map="--known-map" in sys.argv,
-        ideal="--ideal" in sys.argv,
     )
