@@ -1,27 +1,29 @@
-"""How close can any estimator get? The Cramér–Rao bound of the mission's final pose.
+"""How close could any estimator get? The Cramér–Rao bound of the mission's final pose.
 
 Issue 13 asks that, on the office tour without the wall-heading updates, the robot end within
 0.10 m of its goal in ≥ 95 % of seeds. The closed loop steers the *estimate* to the goal, so the
-true goal error is about the estimate's error there, and that error has a floor that no filter
-can beat: the posterior Cramér–Rao bound (Tichavský, Muravchik & Nehorai 1998), the inverse of
-the Fisher information of all the data the filter used. For SLAM with Gaussian noise it is the
-batch information of the whole run at the truth:
+true goal error is about the estimate's error there, and that error has a floor: the Bayesian
+(posterior) Cramér–Rao bound (Van Trees 1968; Tichavský, Muravchik & Nehorai 1998), the inverse
+of the Fisher information of the data plus the priors. For SLAM with Gaussian noise it is the
+batch information of the run at the truth (:func:`nao_teach.estimation.bounds.slam_crlb`):
 
-* the start pose prior (``pose_sigma0``) and the walk-bias prior (``walk_bias_prior``);
-* every odometry increment the filter predicted with, ``δ_k = X_{k−1}⁻¹ ⊕ X_k − B(δ_k) b``,
-  with the covariance ``Q_k`` the filter gave it;
+* the start pose prior (``pose_sigma0``) and the walk-bias prior (``walk_bias_prior``, the
+  distribution the simulator draws each seed's walk biases from);
+* every odometry increment the filter predicted with, with the covariance ``Q_k`` it gave it;
 * every landmark measurement the filter accepted (labelled by the camera or matched by its
-  gate), ``z = h(X_k, m_j)`` with its ``R``;
+  gate) with its ``R``; never the wall headings.
 
-all linearised at the true poses and landmark positions. The (3, 3) block of its inverse for
-the last pose is the smallest covariance an unbiased estimator of that pose can have, given
-those data. Its chance of an error within 0.10 m, ``P(|e_xy| ≤ 0.10)`` for ``e ~ N(0, C_xy)``,
-is the best share of seeds any such estimator could bring home; averaged over the seeds, it
-says whether the goal is reachable at all.
+Averaged over seeds, the mean squared final-position error of any estimator of these data is at
+least the mean of ``trace(C_xy)``. The per-seed ``best_chance_within_0.10`` is the share of an
+estimator whose errors were Gaussian at the bound (an indication, not itself a bound).
 
-``python benchmarks/mission_crlb.py [n_seeds] [--walls]`` (office, no obstacles, FEJ on;
-``--walls``: with the wall-heading updates, which this bound then omits, so it is pessimistic
-there). Not a ``bench_*`` file: 20 missions take ~3 CPU minutes.
+The data depend on the run (the closed loop walks where the estimate leads it), so the bound is
+for the data of the runs measured: with FEJ and no walls (the tour in question), or
+``--walls``: the runs with the wall-heading updates, which stay on the reference path, with
+the walls left out of the bound (what the landmarks alone could have given along that path).
+
+``python benchmarks/mission_crlb.py [n_seeds] [--walls]`` (office, no obstacles, FEJ on). Not
+a ``bench_*`` file: 20 missions take ~2 CPU minutes.
 """
 
 from __future__ import annotations
@@ -83,7 +85,8 @@ def record_mission(scen, seed: int, cfg: MissionConfig) -> tuple[dict, dict]:
     )
     while run.step():
         pass
-    metrics = run.finish().metrics
+    result = run.finish()
+    metrics = dict(result.metrics, final_cov=result.est_cov[-1])
     session.close()
     return metrics, log
 
@@ -121,6 +124,7 @@ def measure(n_seeds: int = 20, walls: bool = False) -> dict:
                 "seed": seed,
                 "crlb_sigma_xy_m": float(math.sqrt(np.trace(C[:2, :2]))),
                 "crlb_sigma_theta_rad": float(math.sqrt(C[2, 2])),
+                "filter_sigma_xy_m": float(math.sqrt(np.trace(m["final_cov"][:2, :2]))),
                 "best_chance_within_0.10": chance_within(C[:2, :2], 0.10),
                 "goal_error_m": m["goal_error_m"],
                 "measurements": len(log["meas"]),
@@ -135,6 +139,8 @@ def measure(n_seeds: int = 20, walls: bool = False) -> dict:
         "best_share_within_0.10_m": best,
         "filter_share_within_0.10_m": got,
         "median_crlb_sigma_xy_m": float(np.median([r["crlb_sigma_xy_m"] for r in rows])),
+        "rms_crlb_sigma_xy_m": float(np.sqrt(np.mean([r["crlb_sigma_xy_m"] ** 2 for r in rows]))),
+        "rms_goal_error_m": float(np.sqrt(np.mean([r["goal_error_m"] ** 2 for r in rows]))),
         "cpu_s": time.process_time() - t0,
     }
     print(json.dumps(out), flush=True)
