@@ -24,6 +24,8 @@ import time
 import numpy as np
 from scipy.stats import chi2
 
+from nao_teach.estimation import ekf_slam
+from nao_teach.estimation.ekf_slam import FilterSteps
 from nao_teach.mission import MissionConfig, MissionRun
 from nao_teach.naoqi.services import SimSession
 from nao_teach.sim.world import load_scenario
@@ -50,11 +52,50 @@ def seed_true_map(run: MissionRun) -> None:
         f._m_first[-1] = m
 
 
-def _mission(scen, seed: int, cfg: MissionConfig, known_map: bool):
+_J = np.array([[0.0, -1.0], [1.0, 0.0]])
+
+
+def predict_fej(x, P, delta_R, Q, pose_lin):
+    """Eq. 2 with ``F_x``'s heading column from the propagated poses (FEJ's, hence OC's)."""
+    x_new, _ = ekf_slam.predict_odometry(x, P, delta_R, Q)
+    n = x.size
+    F = np.eye(n)
+    F[:2, 2] = _J @ (x_new[:2] - pose_lin[:2])
+    c, s = np.cos(x[2]), np.sin(x[2])
+    G = np.zeros((n, 3))
+    G[:3] = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
+    P_new = F @ P @ F.T + G @ Q @ G.T
+    return x_new, 0.5 * (P_new + P_new.T)
+
+
+def observe_oc(x, j, pose_lin, m_first):
+    """``z_hat`` and ``H`` at the estimate, ``H`` projected so that ``H N = 0`` (OC-EKF)."""
+    z_hat, H = ekf_slam.observe(x, j)
+    cols = [0, 1, 2, 3 + 2 * j, 4 + 2 * j]
+    N = np.zeros((5, 3))
+    N[0:2, 0:2] = N[3:5, 0:2] = np.eye(2)
+    N[0:2, 2] = _J @ pose_lin[:2]
+    N[2, 2] = 1.0
+    N[3:5, 2] = _J @ m_first
+    H = H.copy()
+    H[:, cols] -= H[:, cols] @ N @ np.linalg.solve(N.T @ N, N.T)
+    return z_hat, H
+
+
+def _mission(scen, seed: int, cfg: MissionConfig, known_map: bool, oc: bool = False):
     session = SimSession(scen, seed=seed)
     run = MissionRun(session, scenario=scen, config=cfg, seed=seed)
     if known_map:
         seed_true_map(run)
+    if oc:  # the filter was built with fej=True, so its FEJ bookkeeping runs; swap the hooks
+        f = run.slam.f
+        f.steps = FilterSteps(
+            ekf_slam.predict_odometry,
+            ekf_slam.update,
+            ekf_slam.add_landmark,
+            predict_fej,
+            observe_oc,
+        )
     while run.step():
         pass
     m = run.finish().metrics
@@ -66,17 +107,18 @@ def measure(
     n_seeds: int = 20,
     walls: tuple[bool, ...] = (False, True),
     known_map: bool = False,
+    oc: bool = False,
 ) -> list[dict]:
     scen = load_scenario("office").without_obstacles()
     lo, hi = chi2.ppf([0.025, 0.975], df=3 * n_seeds) / n_seeds
     out = []
     for wall in walls:
-        for fej in (False, True):
+        for fej in (True,) if oc else (False, True):
             t0 = time.process_time()
             nees, goal, rmse = [], [], []
             for seed in range(n_seeds):
                 cfg = MissionConfig(wall_heading=wall, fej=fej)
-                m = _mission(scen, seed, cfg, known_map)
+                m = _mission(scen, seed, cfg, known_map, oc)
                 nees.append(m["nees_mean"])
                 goal.append(m["goal_error_m"])
                 rmse.append(m["estimation_rmse_m"])
@@ -85,6 +127,7 @@ def measure(
                     "wall_heading": wall,
                     "fej": fej,
                     "known_map": known_map,
+                    "oc": oc,
                     "nees_mean": float(np.mean(nees)),
                     "band": [float(lo), float(hi)],
                     "inside": bool(lo <= np.mean(nees) <= hi),
@@ -105,4 +148,5 @@ if __name__ == "__main__":
         int(args[0]) if args else 20,
         (False,) if "--no-wall" in sys.argv else (False, True),
         known_map="--known-map" in sys.argv,
+        oc="--oc" in sys.argv,
     )
