@@ -169,7 +169,8 @@ def _table(doc: dict) -> str:
     return "\n".join(lines)
 
 
-def _comparison_doc(comparison) -> dict:
+def _comparison_doc(comparison, scen) -> dict:
+    """The avoidance comparison's numbers per planner; ``scen`` the obstacle world they ran in."""
     out = {}
     for name, r in comparison.items():
         m = r.metrics
@@ -181,7 +182,7 @@ def _comparison_doc(comparison) -> dict:
             "path_length_m": length,
             "duration_s": _finite(m["duration_s"]),
             "min_sonar_m": _finite(r.min_clearance),
-            "min_clearance_m": _finite(_min_clearance(r)),
+            "min_clearance_m": _finite(_min_clearance(r, scen)),
             "collisions": int(m["collisions"]),
             "objects_moved": int(m["objects_moved"]),
             "avoid_events": int(r.avoid_events),
@@ -189,16 +190,13 @@ def _comparison_doc(comparison) -> dict:
     return out
 
 
-def _min_clearance(r) -> float:
-    """Smallest true distance between the robot's body and an obstacle (simulation)."""
+def _min_clearance(r, scen) -> float:
+    """Smallest true distance between the robot's body and an obstacle of ``scen`` [m]
+    (simulation; the world the run was in, a shipped one or a file)."""
     if r.true_path is None:
         return float("nan")
-    from nao_teach.sim.world import ROBOT_RADIUS, load_scenario
+    from nao_teach.sim.world import ROBOT_RADIUS
 
-    try:
-        scen = load_scenario(r.scenario)
-    except Exception:  # noqa: BLE001 - a file scenario: fall back on the recorded config
-        return float("nan")
     best = float("inf")
     p = r.true_path[:, :2]
     for ob in scen.obstacles:
@@ -257,10 +255,9 @@ def main(argv: list[str] | None = None) -> int:
     doc = metrics_document(scen.name, args.seed, runs)
     validate_metrics(doc)
     (out / "metrics.json").write_text(json.dumps(doc, indent=2) + "\n")
+    comparison_doc = _comparison_doc(comparison, scen) if comparison else {}
     if comparison:
-        (out / "avoidance_comparison.json").write_text(
-            json.dumps(_comparison_doc(comparison), indent=2) + "\n"
-        )
+        (out / "avoidance_comparison.json").write_text(json.dumps(comparison_doc, indent=2) + "\n")
     from nao_teach.viz.figures import save_paper_figures
 
     written = save_paper_figures(
@@ -278,7 +275,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"  {name}: {r.message}")
     if comparison:
         print("avoidance on the obstacle world (path length, time, min clearance, collisions):")
-        for name, c in _comparison_doc(comparison).items():
+        for name, c in comparison_doc.items():
             print(
                 f"  {name:<7} {c['path_length_m']:.2f} m  {c['duration_s']:.1f} s  "
                 f"min clearance {c['min_clearance_m']:.3f} m  collisions {c['collisions']}"

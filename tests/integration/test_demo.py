@@ -94,6 +94,7 @@ def test_demo_writes_one_png_per_paper_figure(demo_out):
     assert set(comp) == {"reflex", "vfh"}
     for c in comp.values():
         assert {"path_length_m", "duration_s", "min_clearance_m", "collisions"} <= set(c)
+        assert 0.0 < c["min_clearance_m"] < 1.0
 
 
 def test_validate_metrics_rejects_bad_documents(demo_out):
@@ -133,8 +134,12 @@ def test_demo_on_a_scenario_file(tmp_path):
     f = tmp_path / "tiny_room.json"
     f.write_text(json.dumps(scen))
     out = tmp_path / "out"
-    assert main(["--scenario", str(f), "--out", str(out), "--seed", "3", "--no-compare"]) == 0
+    assert main(["--scenario", str(f), "--out", str(out), "--seed", "3"]) == 0
     doc = json.loads((out / "metrics.json").read_text())
+    # the clearance is measured in the file's world too (it was -1, "unknown", for a file)
+    comp = json.loads((out / "avoidance_comparison.json").read_text())
+    for c in comp.values():
+        assert 0.0 < c["min_clearance_m"] < 1.0, comp
     _check_schema(doc)
     assert doc["scenario"] == "tiny_room" and doc["seed"] == 3
     for name in FIGURES:
