@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
+    "split_at_corners",
     "wall_directions",
     "Scan",
     "SegmentConfig",
@@ -315,13 +316,16 @@ def wall_directions(
     segs : index arrays of the scan's segments (:func:`segment`)
     min_length : shortest wall piece [m] (first-to-last point)
 
-    A segment counts when it has at least 15 points, is at least ``min_length`` long and is
-    straight (RMS distance of its points from their principal line below 1 cm, so a corner is
-    not a wall). The angle is in R, wrapped to [-π/2, π/2) (a line has no sense).
+    Each segment is first cut at its corners (:func:`split_at_corners`): in a room larger than
+    the laser's range gap, two walls and their corner come as one unbroken segment. A piece
+    counts when it has at least 15 points, is at least ``min_length`` long and is straight (RMS
+    distance of its points from their principal line below 1 cm, so a rounded corner is not a
+    wall). The angle is in R, wrapped to [-π/2, π/2) (a line has no sense).
     """
     P = np.asarray(points, dtype=float)
     out = []
-    for sgi in segs:
+    pieces = [sgi[a:b] for sgi in segs if len(sgi) >= 15 for a, b in split_at_corners(P[sgi])]
+    for sgi in pieces:
         if len(sgi) < 15:  # the cheap tests first, before the segment's points are gathered
             continue
         (x0, y0), (x1, y1) = P[[sgi[0], sgi[-1]]].tolist()
@@ -339,3 +343,46 @@ def wall_directions(
         ang = 0.5 * math.atan2(2.0 * b, a - d)
         out.append(((ang + math.pi / 2) % math.pi - math.pi / 2, length))
     return np.array(out).reshape(-1, 2)
+
+
+def split_at_corners(
+    points: ArrayLike, tol: float = 0.05, min_points: int = 15
+) -> list[tuple[int, int]]:
+    """Cut a run of scan points at its corners: the iterative end-point fit.
+
+    The textbook split step of line extraction (Duda & Hart 1973; Ramer 1972, Douglas &
+    Peucker 1973; compared with other line extractors by Nguyen et al., IROS 2005): while the
+    point farthest from the chord of a piece is more than ``tol`` away, cut the piece there (the
+    corner point goes to both sides). A straight wall is one piece, a corner two.
+
+    Parameters
+    ----------
+    points : (N, 2) consecutive scan points [m], in bearing order
+    tol : largest distance from the chord of a straight piece [m]: 5 cm, five times the
+        URG-04LX's 1 cm range noise below 1 m, far below what a corner of two walls gives
+    min_points : pieces with fewer points are dropped
+
+    Returns
+    -------
+    ``[(start, stop), ...]`` in order: piece i is ``points[start:stop]``
+    """
+    P = np.asarray(points, dtype=float)
+    out: list[tuple[int, int]] = []
+    todo = [(0, len(P))]
+    while todo:
+        a, b = todo.pop()
+        if b - a < min_points:
+            continue
+        (x0, y0), (x1, y1) = P[a].tolist(), P[b - 1].tolist()
+        dx, dy = x1 - x0, y1 - y0
+        chord = math.hypot(dx, dy)
+        if chord == 0.0:
+            continue
+        q = P[a:b]
+        dist = np.abs((q[:, 0] - x0) * dy - (q[:, 1] - y0) * dx)  # × chord
+        i = int(dist.argmax())
+        if dist[i] > tol * chord and 0 < i < b - a - 1:
+            todo += [(a + i, b), (a, a + i + 1)]
+        else:
+            out.append((a, b))
+    return sorted(out)
