@@ -28,6 +28,7 @@ __all__ = [
     "finite_real",
     "finite_vector",
     "covariance",
+    "small_covariance",
     "one_of",
 ]
 
@@ -164,6 +165,9 @@ def covariance(
     ...
     ValueError: R: must be positive semi-definite, got eigenvalues [-1.0, 3.0]
     """
+    small = small_covariance(C)  # the Q and R of every filter step: the same rule, in scalars
+    if small is not None and (n is None or small.shape == (n, n)):
+        return small.copy() if small is C else small
     try:
         a = np.array(C, dtype=float)
     except (TypeError, ValueError):
@@ -171,8 +175,9 @@ def covariance(
     if a.ndim != 2 or a.shape[0] != a.shape[1] or (n is not None and a.shape != (n, n)):
         want = f"{n}x{n}" if n is not None else "square"
         raise exc(f"{name}: must be a {want} covariance matrix, got shape {a.shape}")
-    if a.shape[0] <= 3 and _small_symmetric_clearly_ok(a, definite):
-        return a  # the Q and R of every filter step: the same rule, in scalars
+    small = small_covariance(a)
+    if small is not None:
+        return small
     if not np.isfinite(a).all():
         raise exc(f"{name}: contains NaN or inf: {a.tolist()!r}")
     scale = float(np.abs(a).max()) if a.size else 0.0
@@ -191,16 +196,46 @@ def covariance(
     return a
 
 
-def _small_symmetric_clearly_ok(a: NDArray[np.float64], definite: bool) -> bool:
-    """Finite, exactly symmetric and clearly (semi-)definite 1x1..3x3, all in Python floats."""
-    v = a.tolist()
-    flat = [x for row in v for x in row]
-    if not flat or not all(map(math.isfinite, flat)):
-        return False
-    n = len(v)
-    if any(v[i][j] != v[j][i] for i in range(n) for j in range(i)):
-        return False
-    return _minors_clear(v, COV_TOL * max(max(map(abs, flat)), 1e-300))
+def small_covariance(C: Any) -> NDArray[np.float64] | None:
+    """:func:`covariance` of a float64 array 1x1..3x3 in Python scalars, or None (then ask
+    :func:`covariance`, which decides and says why).
+
+    The Q and R a filter is handed every step: numpy calls on a 2x2 cost more than the test.
+    Not None when ``C`` is finite, symmetric within ``COV_TOL`` and its leading minors clear
+    ``COV_TOL`` (:func:`_small_clearly_ok`: what :func:`covariance` accepts, definite or not,
+    without its eigenvalue test). The result is ``C`` itself when exactly symmetric, else a new
+    array ``(C + Cᵀ) / 2`` (the values :func:`covariance` returns); a test holds the two equal.
+    """
+    if type(C) is not np.ndarray or C.dtype.char != "d":
+        return None
+    shape = C.shape
+    isfinite = math.isfinite
+    if shape == (2, 2):
+        (p, q), (q2, r) = C.tolist()
+        if not (isfinite(p) and isfinite(q) and isfinite(q2) and isfinite(r)):
+            return None
+        tol = COV_TOL * max(abs(p), abs(q), abs(q2), abs(r), 1e-300)
+        if q != q2:
+            if not abs(q - q2) <= tol:
+                return None
+            q = 0.5 * (q + q2)
+            C = np.array([[p, q], [q, r]])
+        return C if _minors2_clear(p, q, r, tol) else None
+    if shape == (3, 3):
+        (p, q, u), (q2, r, w), (u2, w2, t) = v = C.tolist()
+        if not all(isfinite(a) for row in v for a in row):
+            return None
+        tol = COV_TOL * max(max(abs(a) for row in v for a in row), 1e-300)
+        if q != q2 or u != u2 or w != w2:
+            if not max(abs(q - q2), abs(u - u2), abs(w - w2)) <= tol:
+                return None
+            q, u, w = 0.5 * (q + q2), 0.5 * (u + u2), 0.5 * (w + w2)
+            C = np.array([[p, q, u], [q, r, w], [u, w, t]])
+        return C if _minors3_clear(p, q, u, r, w, t, tol) else None
+    if shape == (1, 1):
+        p = C.item()
+        return C if isfinite(p) and p > COV_TOL * max(abs(p), 1e-300) else None
+    return None
 
 
 def _small_clearly_ok(a: NDArray[np.float64], tol: float, definite: bool) -> bool:
@@ -219,9 +254,19 @@ def _minors_clear(v: list[list[float]], tol: float) -> bool:
         return v[0][0] > tol
     if n == 2:
         (p, q), (_, r) = v
-        det = p * r - q * q
-        return p > 0.0 and det > 0.0 and det / (p + r) > tol
+        return _minors2_clear(p, q, r, tol)
     (p, q, u), (_, r, w), (_, _, t) = v
+    return _minors3_clear(p, q, u, r, w, t, tol)
+
+
+def _minors2_clear(p: float, q: float, r: float, tol: float) -> bool:
+    """:func:`_minors_clear` of the symmetric 2x2 ``[[p, q], [q, r]]``."""
+    det = p * r - q * q
+    return p > 0.0 and det > 0.0 and det / (p + r) > tol
+
+
+def _minors3_clear(p: float, q: float, u: float, r: float, w: float, t: float, tol: float) -> bool:
+    """:func:`_minors_clear` of the symmetric 3x3 ``[[p, q, u], [q, r, w], [u, w, t]]``."""
     m2 = p * r - q * q
     det = p * (r * t - w * w) - q * (q * t - w * u) + u * (q * w - r * u)
     tr = p + r + t

@@ -37,7 +37,7 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from nao_teach.checks import covariance, finite_vector
+from nao_teach.checks import covariance, finite_vector, small_covariance
 from nao_teach.geometry import wrap_angle, wrap_angle_scalar
 
 Array = NDArray[np.float64]
@@ -61,6 +61,9 @@ class CovarianceCache:
     The checks (an eigenvalue test for a singular Q) cost more than an EKF step on a small
     map; a matrix equal, byte for byte, to one already accepted under the same name is accepted
     again without them. The accepted matrices are read-only (they are handed out again).
+    A float array that :func:`~nao_teach.checks.small_covariance` accepts (the common case:
+    a fresh, clearly definite Q or R every step) is returned as given (or symmetrised), without
+    a copy or a cache entry: the filter only reads it, within the call it was passed to.
     """
 
     def __init__(self, size: int = 16) -> None:
@@ -68,6 +71,10 @@ class CovarianceCache:
         self._size = size
 
     def check(self, C, name: str, n: int, *, definite: bool = False) -> Array:
+        if type(C) is np.ndarray and C.shape == (n, n):
+            small = small_covariance(C)
+            if small is not None:
+                return small
         a = C if type(C) is np.ndarray and C.dtype.char == "d" else np.asarray(C, dtype=float)
         key = None
         if a.shape == (n, n):

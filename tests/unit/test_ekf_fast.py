@@ -321,5 +321,9 @@ def test_per_step_checks_still_name_the_argument_and_leave_the_state():
         f.predict_odometry(np.array([0.1, 0.0]), np.eye(3) * 1e-4)
     np.testing.assert_array_equal(f.x, x0)
     np.testing.assert_array_equal(f.P, P0)
-    cached = f._covs.check(R0, "R", 2, definite=True)
+    Qs = np.diag([1e-4, 0.0, 1e-4])  # singular: the eigenvalue test once, then the cache
+    cached = f._covs.check(Qs, "Q", 3)
     assert not cached.flags.writeable  # handed out again and again: read-only
+    assert f._covs.check(Qs.copy(), "Q", 3) is cached
+    # a clearly definite matrix is the scalar test's, returned as given (no copy, no entry)
+    assert f._covs.check(R0, "R", 2, definite=True) is R0
