@@ -1319,10 +1319,30 @@ class EKFSLAM:
         return "updated"
 
     def update_heading(self, nu: float, var: float, *, gate_prob: float | None = None) -> str:
-        """:meth:`update_scalar` of a direct heading measurement (``H = e_θ``), e.g. a wall."""
-        H = np.zeros(self._o)
-        H[2] = 1.0
-        return self.update_scalar(nu, H, var, gate_prob=gate_prob)
+        """:meth:`update_scalar` of a direct heading measurement (``H = e_θ``), e.g. a wall.
+
+        The same update written for that H, without building it: ``P Hᵀ`` is P's heading
+        column, ``S = P_θθ + var``, ``K = P Hᵀ / S`` and ``K S Kᵀ`` its outer product over S (a
+        test holds it equal, bit for bit, to :meth:`update_scalar` with ``H = e_θ``). State and
+        covariance are corrected in place.
+        """
+        nu = finite_real(nu, "EKFSLAM.update_heading: nu")
+        var = finite_real(var, "EKFSLAM.update_heading: var", positive=True)
+        x, P = self._x, self._P
+        S = P.item(2, 2) + var
+        gate = self._gate1 if gate_prob is None else gate_threshold(gate_prob, 1)
+        if not nu * nu <= gate * S:
+            self.rejected += 1
+            return "rejected"
+        if not S > 0.0:
+            raise ValueError("S = H P Hᵀ + R: not positive definite")
+        l11 = math.sqrt(S)  # S = l11², as fast.correct factors a 1x1 S
+        U = P[:, 2] / l11  # P Hᵀ / l11 (a new array: P changes below)
+        x += U * (nu / l11)  # eq. 5: K ν = U w, w = ν / l11
+        x[2] = _wrap(x.item(2))
+        P -= U[:, None] * U  # eq. 6: K S Kᵀ = U Uᵀ (exactly symmetric)
+        self.updates += 1
+        return "updated"
 
     def _expire_tentative(self) -> None:
         """Track quality: drop the tentative landmarks not re-sighted within the age limit."""

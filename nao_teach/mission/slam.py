@@ -48,8 +48,13 @@ def wall_innovation(alpha_R: float, directions: Array, theta: float) -> float:
     The wall's direction in W is ``alpha_R + θ``; the nearest of the known ``directions``
     (mod π) is taken as the truth, so ``ν = wrap_{±π/2}(d* − alpha_R − θ)`` (``H = e_θ``).
     """
-    cand = (np.asarray(directions) - alpha_R - theta + math.pi / 2) % math.pi - math.pi / 2
-    return float(cand[np.argmin(np.abs(cand))])
+    # a handful of directions: Python floats (the same operations as numpy's, bit for bit)
+    half = math.pi / 2
+    cand = [
+        (d - alpha_R - theta + half) % math.pi - half
+        for d in np.asarray(directions, dtype=float).ravel().tolist()
+    ]
+    return float(min(cand, key=abs))  # the first of equal magnitudes, as argmin
 
 
 class MissionSLAM:

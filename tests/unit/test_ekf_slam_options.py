@@ -127,6 +127,40 @@ def test_scalar_update_hand_worked_and_gated():
     np.testing.assert_array_equal(f.x, after[0])
 
 
+def test_heading_update_is_the_scalar_update_with_e_theta_bit_for_bit():
+    """update_heading's own arithmetic (P's heading column, no H) against update_scalar with
+    H = e_θ over a random drive: same statuses, same state and covariance to the bit."""
+    rng = np.random.default_rng(8)
+    filters = [
+        es.EKFSLAM(
+            [0.0, 0.0, 0.3],
+            np.diag([0.02, 0.03, 0.01]),
+            extra=_extra(),
+            settings=es.SLAMSettings(confirm_sightings=1),
+        )  # fmt: skip
+        for _ in range(2)
+    ]
+    statuses = [[], []]
+    for _ in range(60):
+        delta, lid = [0.1, 0.01 * rng.normal(), 0.05 * rng.normal()], int(rng.integers(3))
+        z = [2.0 + 0.1 * rng.normal(), rng.uniform(-1, 1)]
+        nu, var = float(rng.normal(0.0, 0.2)), float(rng.choice([1e-4, 1e-2]))
+        H = np.zeros(7)
+        H[2] = 1.0
+        for i, f in enumerate(filters):
+            f.predict_odometry(delta, Q0)
+            f.update_landmark(lid, z, R0)
+            statuses[i].append(f.update_heading(nu, var) if i == 0 else f.update_scalar(nu, H, var))
+    assert statuses[0] == statuses[1] and {"updated", "rejected"} <= set(statuses[0])
+    assert np.array_equal(filters[0].x, filters[1].x)
+    assert np.array_equal(filters[0].P, filters[1].P)
+    assert filters[0].rejected == filters[1].rejected
+    with pytest.raises(ValueError, match="update_heading: nu"):
+        filters[0].update_heading(np.nan, 0.1)
+    with pytest.raises(ValueError, match="update_heading: var"):
+        filters[0].update_heading(0.1, 0.0)
+
+
 def test_scalar_update_matches_the_dense_kalman_update():
     rng = np.random.default_rng(5)
     f = es.EKFSLAM(
