@@ -227,20 +227,35 @@ def chol2(S: Array) -> tuple[float, float, float]:
     return l11, l21, math.sqrt(c - l21 * l21)
 
 
-def correct(x, P, nu, S, PHt, joseph=False, H=None, R=None):
+def correct(x, P, nu, S, PHt, joseph=False, H=None, R=None, *, inplace=False):
     """Eqs. 4–6 given ν, S and P Hᵀ. Returns (x, P, nis).
 
     With ``S = L Lᵀ`` (Cholesky) and ``U = P Hᵀ L⁻ᵀ``: ``K = P Hᵀ S⁻¹ = U L⁻¹`` (eq. 4),
     ``K ν = U w`` with ``w = L⁻¹ ν`` (eq. 5), ``K S Kᵀ = U Uᵀ`` (eq. 6) and ``NIS = wᵀ w``.
     For one range-bearing measurement (m ≤ 2) the factorisation is done in scalars and
     ``P − U Uᵀ`` as rank-1 outer products, which are exactly symmetric. BLAS runs on one
-    thread on a large map (:func:`one_blas_thread`).
+    thread on a large map (:func:`one_blas_thread`). ``inplace``: write the corrected x and P
+    (not Joseph's) into the given arrays, which are returned (the same values; views of P,
+    like :class:`RobotRows`, stay valid).
     """
+    if x.size < ONE_THREAD_STATE:  # a small map: no context to enter and leave
+        return _correct(x, P, nu, S, PHt, joseph, H, R, inplace)
     with one_blas_thread(x.size):
-        return _correct(x, P, nu, S, PHt, joseph, H, R)
+        return _correct(x, P, nu, S, PHt, joseph, H, R, inplace)
 
 
-def _correct(x, P, nu, S, PHt, joseph, H, R):
+def _corrected(x, P, Uw, UUt, inplace):
+    """``x + U w`` (θ wrapped) and ``P − U Uᵀ``: new arrays, or written into x and P."""
+    if inplace:
+        x += Uw
+        P -= UUt
+    else:
+        x, P = x + Uw, P - UUt
+    x[2] = _wrap(x.item(2))
+    return x, P
+
+
+def _correct(x, P, nu, S, PHt, joseph, H, R, inplace=False):
     m = nu.size
     if m <= 2 and not joseph:
         if m == 1:
@@ -257,10 +272,8 @@ def _correct(x, P, nu, S, PHt, joseph, H, R):
             U = PHt @ np.array([[i11, i21], [0.0, i22]])  # P Hᵀ L⁻ᵀ
             n0, n1 = float(nu[0]), float(nu[1])
             w_ = np.array([n0 * i11, i21 * n0 + i22 * n1])  # L⁻¹ ν
-        x_new = x + U @ w_
-        x_new[2] = _wrap(x_new[2])
         # U @ U.T is computed by BLAS syrk (numpy spots the A Aᵀ pattern): exactly symmetric
-        return x_new, P - U @ U.T, float(w_ @ w_)
+        return (*_corrected(x, P, U @ w_, U @ U.T, inplace), float(w_ @ w_))
     try:
         L = np.linalg.cholesky(S)
     except np.linalg.LinAlgError:
@@ -272,14 +285,15 @@ def _correct(x, P, nu, S, PHt, joseph, H, R):
     W = np.linalg.solve(L, A)  # (scipy's solve_triangular costs more at these sizes)
     U, w_ = W[:, :n].T, W[:, n]  # U = P Hᵀ L⁻ᵀ (n, m), w = L⁻¹ ν
     nis = float(w_ @ w_)
-    x_new = x + U @ w_  # eq. 5
-    x_new[2] = _wrap(x_new[2])
     if joseph:
+        x_new = x + U @ w_  # eq. 5
+        x_new[2] = _wrap(x_new[2])
         K = np.linalg.solve(L.T, U.T).T
         IKH = np.eye(n) - K @ H
         P_new = IKH @ P @ IKH.T + K @ R @ K.T
         return x_new, 0.5 * (P_new + P_new.T), nis
-    return x_new, P - U @ U.T, nis  # eq. 6: P − K S Kᵀ; U Uᵀ by BLAS syrk, exactly symmetric
+    # eq. 5, and eq. 6: P − K S Kᵀ; U Uᵀ by BLAS syrk, exactly symmetric
+    return (*_corrected(x, P, U @ w_, U @ U.T, inplace), nis)
 
 
 @lru_cache(maxsize=32)

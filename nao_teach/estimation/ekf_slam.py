@@ -1078,7 +1078,7 @@ class EKFSLAM:
             b = slice(3, self._o)
             P[:3] += Mb @ P[b]
             P[:, :3] += P[:, b] @ Mb.T
-            P = 0.5 * (P + P.T)
+            np.multiply(P + P.T, 0.5, out=P)  # in place: the robot-row views stay P's
         self._x, self._P = x, P
         self._pose_lin = pose_new
         self._step += 1
@@ -1228,7 +1228,7 @@ class EKFSLAM:
                 H = self._row_H(self.id_to_index[lid])
             H, R_ = H[rows], R_[rows, rows]
         self._x, self._P, nis = fast.correct(
-            x, P, nu[rows], S[rows, rows], PHt[:, rows], self.settings.joseph, H, R_
+            x, P, nu[rows], S[rows, rows], PHt[:, rows], self.settings.joseph, H, R_, inplace=True
         )
         self.updates += 1
         if rows.start == 0:

@@ -62,9 +62,10 @@ def odometry_noise(delta_R, config, *, bias_states: bool = False) -> Array:
     odometry's own relative noise ``odo_white_frac`` on each component. Standing still, Q is
     zero (the feet do not slip).
     """
-    d = float(np.hypot(delta_R[0], delta_R[1]))
+    d = float(np.hypot(delta_R[0], delta_R[1]))  # (math.hypot differs in the last bit at times)
     dth = abs(float(delta_R[2]))
-    c = config
+    # a MissionConfig's noise group, read directly: its flat aliases cost a __getattr__ each
+    c = getattr(config, "noise", config)
     moving = d > 1e-6 or dth > 1e-6
     frac_xy, frac_th, th_per_m = (
         (c.odo_white_frac, c.odo_white_frac, 0.0)
@@ -75,7 +76,9 @@ def odometry_noise(delta_R, config, *, bias_states: bool = False) -> Array:
     var_th = (
         (frac_th * dth) ** 2 + (th_per_m * d) ** 2 + (c.odo_theta_per_step**2 if moving else 0.0)
     )
-    return np.diag([var_xy, var_xy, var_th]) + 1e-12 * np.eye(3)
+    # diag([var_xy, var_xy, var_th]) + 1e-12 I, built at once: numpy calls cost more than this
+    v, w = var_xy + 1e-12, var_th + 1e-12
+    return np.array([[v, 0.0, 0.0], [0.0, v, 0.0], [0.0, 0.0, w]])
 
 
 #: the walk-bias states: stride scale [-], sideways creep [m/m], heading drift [rad/m], turn
@@ -102,7 +105,7 @@ def walk_bias_jacobian(delta_R) -> Array:
     to first order. The pose after the step, ``X ⊕ (δ + B b)``, then depends on ``b`` through
     ``F_u B`` (eq. 2's input Jacobian times B).
     """
-    dx, dy, dth = (float(v) for v in np.asarray(delta_R, dtype=float)[:3])
+    dx, dy, dth = np.asarray(delta_R, dtype=float)[:3].tolist()
     d = math.hypot(dx, dy)
     return np.array([[dx, 0.0, 0.0, 0.0], [dy, d, 0.0, 0.0], [0.0, 0.0, d, dth]])
 
