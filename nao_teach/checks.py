@@ -211,10 +211,11 @@ def small_covariance(C: Any) -> NDArray[np.float64] | None:
     if type(C) is not np.ndarray or C.dtype.char != "d":
         return None
     shape = C.shape
+    # a finite sum has finite terms (NaN and ±inf propagate); one that overflows returns None
     isfinite = math.isfinite
     if shape == (2, 2):
         (p, q), (q2, r) = C.tolist()
-        if not (isfinite(p) and isfinite(q) and isfinite(q2) and isfinite(r)):
+        if not isfinite(p + q + q2 + r):
             return None
         tol = COV_TOL * max(abs(p), abs(q), abs(q2), abs(r), 1e-300)
         if q != q2:
@@ -224,10 +225,11 @@ def small_covariance(C: Any) -> NDArray[np.float64] | None:
             C = np.array([[p, q], [q, r]])
         return C if _minors2_clear(p, q, r, tol) else None
     if shape == (3, 3):
-        (p, q, u), (q2, r, w), (u2, w2, t) = v = C.tolist()
-        if not all(isfinite(a) for row in v for a in row):
+        (p, q, u), (q2, r, w), (u2, w2, t) = C.tolist()
+        if not isfinite(p + q + u + q2 + r + w + u2 + w2 + t):
             return None
-        tol = COV_TOL * max(max(abs(a) for row in v for a in row), 1e-300)
+        a = (abs(p), abs(q), abs(u), abs(q2), abs(r), abs(w), abs(u2), abs(w2), abs(t), 1e-300)
+        tol = COV_TOL * max(a)
         if q != q2 or u != u2 or w != w2:
             if not max(abs(q - q2), abs(u - u2), abs(w - w2)) <= tol:
                 return None

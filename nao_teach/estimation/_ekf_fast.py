@@ -187,13 +187,15 @@ def sparse_innovation(x, P, z, lj, R, lin=None):
     ``lin = (dx, dy)`` evaluates H at another linearisation point than the estimate (the
     first-estimates Jacobian); ν is always ``z − h(x)`` at the estimate.
     """
-    xr, yr, th, mx, my = x[0], x[1], x[2], x[lj], x[lj + 1]
-    dx, dy = float(mx - xr), float(my - yr)
+    item = x.item
+    xr, yr, th = item(0), item(1), item(2)
+    dx, dy = item(lj) - xr, item(lj + 1) - yr
     q = dx * dx + dy * dy
     if q < 1e-18:
         raise ValueError("landmark coincides with the robot position: bearing undefined")
     r = math.sqrt(q)
-    nu = np.array([z[0] - r, _wrap(z[1] - math.atan2(dy, dx) + th)])
+    z0, z1 = z[0], z[1]
+    nu = np.array([z0 - r, _wrap(z1 - math.atan2(dy, dx) + th)])
     if lin is not None:
         dx, dy = lin
         q = dx * dx + dy * dy
@@ -207,14 +209,14 @@ def sparse_innovation(x, P, z, lj, R, lin=None):
     PHt = np.empty((P.shape[0], 2))
     PHt[:, 0] = a0 * c0 + a1 * c1
     PHt[:, 1] = b0 * c0 + b1 * c1 - P[:, 2]
-    g0 = PHt[0] - PHt[lj]
-    g1 = PHt[1] - PHt[lj + 1]
-    g2 = PHt[2]
-    S = np.empty((2, 2))
-    S[0, 0] = a0 * g0[0] + a1 * g1[0] + R[0, 0]
-    S[1, 1] = b0 * g0[1] + b1 * g1[1] - g2[1] + R[1, 1]
-    S[0, 1] = S[1, 0] = 0.5 * (a0 * g0[1] + a1 * g1[1] + b0 * g0[0] + b1 * g1[0] - g2[0]) + R[0, 1]
-    return nu, S, PHt
+    # S = H (P Hᵀ) + R from the five rows of P Hᵀ that H touches, in scalars
+    (h00, h01), (h10, h11), (h20, h21), (l0, l1), (m0, m1) = PHt[[0, 1, 2, lj, lj + 1]].tolist()
+    g00, g01, g10, g11 = h00 - l0, h01 - l1, h10 - m0, h11 - m1
+    (r00, r01), (_, r11) = R.tolist()
+    s00 = a0 * g00 + a1 * g10 + r00
+    s11 = b0 * g01 + b1 * g11 - h21 + r11
+    s01 = 0.5 * (a0 * g01 + a1 * g11 + b0 * g00 + b1 * g10 - h20) + r01
+    return nu, np.array([[s00, s01], [s01, s11]]), PHt
 
 
 def chol2(S: Array) -> tuple[float, float, float]:
@@ -227,7 +229,7 @@ def chol2(S: Array) -> tuple[float, float, float]:
     return l11, l21, math.sqrt(c - l21 * l21)
 
 
-def correct(x, P, nu, S, PHt, joseph=False, H=None, R=None, *, inplace=False):
+def correct(x, P, nu, S, PHt, joseph=False, H=None, R=None, *, inplace=False, chol=None):
     """Eqs. 4–6 given ν, S and P Hᵀ. Returns (x, P, nis).
 
     With ``S = L Lᵀ`` (Cholesky) and ``U = P Hᵀ L⁻ᵀ``: ``K = P Hᵀ S⁻¹ = U L⁻¹`` (eq. 4),
@@ -236,12 +238,13 @@ def correct(x, P, nu, S, PHt, joseph=False, H=None, R=None, *, inplace=False):
     ``P − U Uᵀ`` as rank-1 outer products, which are exactly symmetric. BLAS runs on one
     thread on a large map (:func:`one_blas_thread`). ``inplace``: write the corrected x and P
     (not Joseph's) into the given arrays, which are returned (the same values; views of P,
-    like :class:`RobotRows`, stay valid).
+    like :class:`RobotRows`, stay valid). ``chol``: :func:`chol2` of a 2x2 S, when the caller
+    has it already (its gate).
     """
     if x.size < ONE_THREAD_STATE:  # a small map: no context to enter and leave
-        return _correct(x, P, nu, S, PHt, joseph, H, R, inplace)
+        return _correct(x, P, nu, S, PHt, joseph, H, R, inplace, chol)
     with one_blas_thread(x.size):
-        return _correct(x, P, nu, S, PHt, joseph, H, R, inplace)
+        return _correct(x, P, nu, S, PHt, joseph, H, R, inplace, chol)
 
 
 def _corrected(x, P, Uw, UUt, inplace):
@@ -255,7 +258,7 @@ def _corrected(x, P, Uw, UUt, inplace):
     return x, P
 
 
-def _correct(x, P, nu, S, PHt, joseph, H, R, inplace=False):
+def _correct(x, P, nu, S, PHt, joseph, H, R, inplace=False, chol=None):
     m = nu.size
     if m <= 2 and not joseph:
         if m == 1:
@@ -266,7 +269,7 @@ def _correct(x, P, nu, S, PHt, joseph, H, R, inplace=False):
             U = PHt / l11
             w_ = np.array([float(nu[0]) / l11])
         else:
-            l11, l21, l22 = chol2(S)
+            l11, l21, l22 = chol2(S) if chol is None else chol
             i11, i22 = 1.0 / l11, 1.0 / l22
             i21 = -l21 * i11 * i22
             U = PHt @ np.array([[i11, i21], [0.0, i22]])  # P Hᵀ L⁻ᵀ

@@ -144,11 +144,17 @@ def nn_decision(d2: ArrayLike, threshold: float, ambiguity: float | None = None)
     ``"match"`` when the best is inside ``threshold`` and no second one is inside it within
     ``ambiguity`` (default: the threshold itself, i.e. any second candidate inside the gate);
     ``"ambiguous"`` when there is such a second one; ``"new"`` when none is inside the gate.
+    A short list (one measurement against a small map) is decided in Python floats, the same
+    rule (a test holds the two equal).
     """
+    amb = threshold if ambiguity is None else float(ambiguity)
+    if type(d2) is list and len(d2) <= 64 and amb > 0.0 and math.isfinite(threshold):
+        decided = _nn_decision_floats(d2, threshold, amb)
+        if decided is not None:
+            return decided
     d2 = np.asarray(d2, dtype=float)
     if d2.size == 0:
         return None, "new"
-    amb = threshold if ambiguity is None else float(ambiguity)
     if d2.size == 1:
         return (0, "match") if d2[0] <= threshold else (None, "new")
     i0, i1 = np.argpartition(d2, 1)[:2]
@@ -159,6 +165,29 @@ def nn_decision(d2: ArrayLike, threshold: float, ambiguity: float | None = None)
     if d2[i1] <= threshold and d2[i1] - d2[i0] < amb:
         return None, "ambiguous"
     return int(i0), "match"
+
+
+def _nn_decision_floats(d2: list, threshold: float, amb: float):
+    """:func:`nn_decision` of a list of floats; None when one is NaN (numpy decides those).
+
+    With ``amb > 0`` ties cannot change the answer: two equal best inside the gate are
+    ambiguous, outside it new, whichever index comes first.
+    """
+    best = second = math.inf
+    i0 = -1
+    for i, v in enumerate(d2):
+        if v < second:
+            if v < best:
+                best, second, i0 = v, best, i
+            else:
+                second = v
+        elif v != v:
+            return None
+    if i0 < 0 or best > threshold:
+        return None, "new"
+    if second <= threshold and second - best < amb:
+        return None, "ambiguous"
+    return i0, "match"
 
 
 def nearest_neighbour(

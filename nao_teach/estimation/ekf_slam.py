@@ -1046,7 +1046,9 @@ class EKFSLAM:
         B = None
         if self.extra is not None:
             B = np.asarray(self.extra.input_jacobian(np.array(delta_R, dtype=float)), dtype=float)
-            if B.shape != (3, self.extra.size) or not np.isfinite(B).all():
+            # a finite sum has finite terms (the full test only when it is not: overflow)
+            finite = math.isfinite(np.add.reduce(B, axis=None)) or np.isfinite(B).all()
+            if B.shape != (3, self.extra.size) or not finite:
                 raise ValueError(
                     f"RobotExtraStates.input_jacobian: must return a finite (3, {self.extra.size})"
                     f" array, got {B.shape}"
@@ -1182,13 +1184,14 @@ class EKFSLAM:
             S = H_r @ PHt[:3] + Rt
             nu = zz - z_hat
             nu[1] = _wrap(nu[1])
+            S = 0.5 * (S + S.T)
         elif lid in self.id_to_index:
             j = self.id_to_index[lid]
+            # S exactly symmetric by construction
             nu, S, PHt = fast.sparse_innovation(x, P, zz, self._o + 2 * j, R, self._lin(j))
         else:
             return self._new_landmark(lid, zz, R)
-        S = 0.5 * (S + S.T)
-        l11, l21, l22 = fast.chol2(S)
+        l11, l21, l22 = chol = fast.chol2(S)
         w0 = float(nu[0]) / l11
         w1 = (float(nu[1]) - l21 * w0) / l22
         d2 = w0 * w0 + w1 * w1
@@ -1227,11 +1230,14 @@ class EKFSLAM:
             else:
                 H = self._row_H(self.id_to_index[lid])
             H, R_ = H[rows], R_[rows, rows]
+        both = rows.start == 0
         self._x, self._P, nis = fast.correct(
-            x, P, nu[rows], S[rows, rows], PHt[:, rows], self.settings.joseph, H, R_, inplace=True
+            *(x, P, nu[rows], S[rows, rows], PHt[:, rows], self.settings.joseph, H, R_),
+            inplace=True,
+            chol=chol if both else None,
         )
         self.updates += 1
-        if rows.start == 0:
+        if both:
             self.nis.append(nis)
         return self._confirm(lid)
 
@@ -1421,12 +1427,12 @@ class EKFSLAM:
         self._m_first = np.vstack((self._m_first, self._x[-2:]))
 
     # -- unknown association
-    def _d2_all(self, z: Array, R: Array) -> Array:
-        """(L,) squared Mahalanobis distances of ``z`` to every mapped landmark, in one pass
+    def _d2_all(self, z: Array, R: Array) -> list[float]:
+        """L squared Mahalanobis distances of ``z`` to every mapped landmark, in one pass
         (the scan gate of :func:`~nao_teach.estimation._ekf_fast.scan_d2` with one row)."""
         lin = (self._pose_lin, self._m_first) if self._fej else None
         rows, _ = fast.scan_d2(self._x, self._P, z[None], [z.tolist()], R, self._o, lin)
-        return np.array(rows[0])
+        return rows[0]
 
     def _fresh_id(self) -> int:
         lid = self._next_unknown
@@ -1481,7 +1487,7 @@ class EKFSLAM:
         if status == "ambiguous":
             self.ambiguous += 1
             return None, "ambiguous"
-        if status == "new" and d2.size and d2.min() <= max(thr, self._new_gate):
+        if status == "new" and len(d2) and np.min(d2) <= max(thr, self._new_gate):
             status = "unmatched"  # too far to match, too near to be a new landmark
         if status == "match":
             lid = self._index_to_id[j]

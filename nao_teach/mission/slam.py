@@ -21,7 +21,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from nao_teach.checks import covariance
+from nao_teach.checks import covariance, small_covariance
 from nao_teach.estimation import ekf_slam
 from nao_teach.estimation.ekf_slam import EKFSLAM, FilterSteps, RobotExtraStates
 from nao_teach.estimation.stats import gate_threshold
@@ -321,7 +321,7 @@ def outside_every_gate(
     R = np.asarray(R, dtype=float)
     if R.shape != (2, 2):
         return False
-    r00, r11 = float(R[0, 0]), float(R[1, 1])
+    (r00, _), (_, r11) = R.tolist()
     if not (r00 > 0.0 and r11 > 0.0):  # (NaN fails too) not a covariance: the filter says so
         return False
     # plain floats: a handful of landmarks, where numpy's per-call cost would dominate
@@ -330,18 +330,24 @@ def outside_every_gate(
     t_p = diag[0] + diag[1]
     sd_th = math.sqrt(max(diag[2], 0.0))
     thr = threshold * (1.0 + 1e-6)
+    sqrt, atan2, pi = math.sqrt, math.atan2, math.pi
     for i in range(offset, len(xs) - 1, 2):
         dx, dy = xs[i] - px, xs[i + 1] - py
         q = max(dx * dx + dy * dy, 1e-12)
-        nu_r = r - math.sqrt(q)
-        nu_b = wrap_angle_scalar(b - (math.atan2(dy, dx) - th))
+        nu_r = r - sqrt(q)
         t2 = max(2.0 * (t_p + diag[i] + diag[i + 1]), 0.0)
         if nu_r * nu_r / (t2 + r00) > thr:
             continue
-        if nu_b * nu_b / ((math.sqrt(t2 / q) + sd_th) ** 2 + r11) > thr:
+        nu_b = b - (atan2(dy, dx) - th)
+        if not -pi <= nu_b < pi:  # wrap only what needs it (a bound: the last bit is moot)
+            nu_b = wrap_angle_scalar(nu_b)
+        if nu_b * nu_b / ((sqrt(t2 / q) + sd_th) ** 2 + r11) > thr:
             continue
         return False  # this landmark may be inside its gate: let the filter decide
-    try:  # and R must pass the check EKFSLAM makes of it (the one validation module)
+    # and R must pass the check EKFSLAM makes of it (the one validation module)
+    if small_covariance(R) is not None:
+        return True
+    try:
         covariance(R, "R", 2, definite=True)
     except ValueError:
         return False
@@ -400,6 +406,9 @@ class EKFSLAMFilter:
         self.f = EKFSLAM(pose0, cov0, settings, extra=extra, steps=fsteps)
         self.cfg, self.mark_size = cfg, mark_size
         self._gate2 = gate_threshold(cfg.gate_prob, 2)  # EKFSLAM's own landmark gate
+        # read once: a MissionConfig's flat setting costs a __getattr__ per read
+        self._track_unlabelled = bool(cfg.track_unlabelled)
+        self._offset = 3 + (0 if extra is None else extra.size)  # the first landmark's index
         #: unlabelled objects that :func:`outside_every_gate` proved unmatched (no
         #: ``update_unknown`` call needed)
         self.skipped_unknown = 0
@@ -423,16 +432,11 @@ class EKFSLAMFilter:
         f = self.f
         if meas.id is not None:
             return f.update_landmark(meas.id, meas.z, meas.R)
-        if not (self.cfg.track_unlabelled and f.id_to_index):
+        if not (self._track_unlabelled and f.id_to_index):
             return "obstacle"
         if not f.settings.fej and outside_every_gate(
-            f.x,
-            f.P,
-            3 + (0 if f.extra is None else len(f.extra.names)),
-            meas.z,
-            meas.R,
-            self._gate2,
-        ):
+            f._x, f._P, self._offset, meas.z, meas.R, self._gate2
+        ):  # (EKFSLAM's own arrays, read only: its x and P properties would copy them)
             # update_unknown would find no landmark inside its gate and, with
             # new_landmarks=False, report "unmatched" without touching the filter
             self.skipped_unknown += 1

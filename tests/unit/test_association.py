@@ -304,3 +304,26 @@ def test_nn_exclusive_and_nn_plain_rows_equal_their_rule_on_random_scans():
         else:
             assert plain == ([-1] * M, ["new"] * M)
         np.testing.assert_array_equal(nn_plain(d2, thr, new_thr)[0], plain[0])
+
+
+def test_nn_decision_of_a_list_is_the_array_rule():
+    """A short list is decided in Python floats: the same answers as the array, over random
+    distances with ties, infinities (S not definite) and NaN (which the array decides)."""
+    from nao_teach.estimation.association import nn_decision
+
+    rng = np.random.default_rng(11)
+    seen = set()
+    for _ in range(4000):
+        L = int(rng.integers(0, 7))
+        d2 = rng.choice([0.5, 3.0, 9.0, 9.21, 20.0, np.inf], size=L) * rng.choice([1.0, 0.9])
+        if L and rng.random() < 0.3:
+            d2 = d2 + rng.uniform(0.0, 5.0, size=L)
+        if L and rng.random() < 0.05:
+            d2[rng.integers(L)] = np.nan
+        amb = None if rng.random() < 0.7 else float(rng.choice([0.5, 4.0]))
+        ref = nn_decision(np.array(d2), 9.21, amb)
+        got = nn_decision(d2.tolist(), 9.21, amb)
+        assert got == ref, (d2, amb)
+        assert got[0] is None or type(got[0]) is int
+        seen.add(got[1])
+    assert seen == {"match", "ambiguous", "new"}
