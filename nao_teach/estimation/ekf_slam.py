@@ -874,6 +874,8 @@ def _step_result(out: object, n: int, what: str) -> tuple[Array, Array]:
 
 def _landmark_id(lid: object, what: str) -> int:
     """``lid`` as an int landmark id; TypeError naming ``what`` unless it is an integer."""
+    if type(lid) is int:  # the common case, without the walk through numbers' ABCs
+        return lid
     if isinstance(lid, bool) or not isinstance(lid, numbers.Integral):
         raise TypeError(
             f"EKFSLAM.{what} must be an integer landmark id, got {lid!r} ({type(lid).__name__})"
@@ -945,6 +947,7 @@ class EKFSLAM:
         P0 = np.eye(3) * 1e-6 if pose_cov0 is None else covariance(pose_cov0, "pose_cov0", 3)
         self._covs = fast.CovarianceCache()
         self._rows: fast.RobotRows | None = None  # views of P for the prediction
+        self._rot = np.eye(3)  # F_u of the last prediction (its 2x2 block is rewritten)
         self.extra = extra
         k = 0 if extra is None else extra.size
         self._o = 3 + k  # index of the first landmark coordinate
@@ -1076,7 +1079,9 @@ class EKFSLAM:
             x[0], x[1], x[2] = pose_new
         if B is not None:
             # P ← T P Tᵀ with T = I + E_r (F_u B) E_bᵀ: the pose's dependence on b
-            Mb = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ B
+            rot = self._rot  # F_u = rot(θ) ⊕ 1, in a kept array (cheaper than building it)
+            rot[0, 0], rot[0, 1], rot[1, 0], rot[1, 1] = c, -s, s, c
+            Mb = rot @ B
             b = slice(3, self._o)
             P[:3] += Mb @ P[b]
             P[:, :3] += P[:, b] @ Mb.T
