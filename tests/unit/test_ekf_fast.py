@@ -66,6 +66,26 @@ def test_sparse_update_equals_textbook_eqs_3_to_6(L):
         assert nis == pytest.approx(nis_ref, rel=1e-9)
 
 
+@pytest.mark.parametrize("L", [1, 4, 80])
+def test_correct_in_place_and_with_the_gate_factor_is_the_same_correction(L):
+    """``correct(inplace=True)`` writes the very numbers ``correct`` returns into x and P (so
+    EKFSLAM keeps one P and its row views), and handing it the gate's ``chol2(S)`` changes
+    nothing; one and two rows alike."""
+    rng, x, P = _state(3, L)
+    for j in range(min(L, 2)):
+        z = es.observe(x, j)[0] + rng.normal(0, [0.03, 0.01])
+        nu, S, PHt = fast.sparse_innovation(x, P, z, 3 + 2 * j, R0)
+        for rows in (slice(0, 2), slice(1, 2)):
+            args = (nu[rows], S[rows, rows], PHt[:, rows])
+            x_ref, P_ref, nis_ref = fast.correct(x, P, *args)
+            xi, Pi = x.copy(), P.copy()
+            chol = fast.chol2(S) if rows.start == 0 else None
+            out = fast.correct(xi, Pi, *args, inplace=True, chol=chol)
+            assert out[0] is xi and out[1] is Pi and out[2] == nis_ref
+            assert np.array_equal(xi, x_ref) and np.array_equal(Pi, P_ref)
+        x, P = x_ref, P_ref
+
+
 # the dense H, (beyond SMALL_STATE) the compact one, and (80) BLAS on one thread
 @pytest.mark.parametrize("L", [6, 30, 80])
 def test_stacked_update_equals_textbook_batch(L):
