@@ -175,14 +175,17 @@ def _nn_decision_floats(d2: list, threshold: float, amb: float):
     """
     best = second = math.inf
     i0 = -1
-    for i, v in enumerate(d2):
-        if v < second:
-            if v < best:
-                best, second, i0 = v, best, i
-            else:
-                second = v
-        elif v != v:
-            return None
+    try:
+        for i, v in enumerate(d2):
+            if v < second:
+                if v < best:
+                    best, second, i0 = v, best, i
+                else:
+                    second = v
+            elif v != v:
+                return None
+    except TypeError:  # not numbers: numpy's conversion says what is wrong
+        return None
     if i0 < 0 or best > threshold:
         return None, "new"
     if second <= threshold and second - best < amb:
