@@ -49,9 +49,17 @@ def gate_threshold(prob: float = 0.99, dof: int = 2) -> float:
         raise ValueError(f"prob: must be in (0, 1), got {prob}")
     if dof < 1:
         raise ValueError(f"dof: must be >= 1, got {dof}")
-    from scipy.stats import chi2
+    return _chi2_ppf(prob, dof)
 
-    return float(chi2.ppf(prob, dof))
+
+def _chi2_ppf(p: float, k: float) -> float:
+    """The χ² quantile ``scipy.stats.chi2.ppf(p, k)``, computed as it computes it,
+    ``2 P⁻¹(k/2, p)`` (the inverse regularised lower incomplete gamma function), without
+    importing scipy.stats: that import alone costs a fresh process about 0.4 s, paid by the
+    first mission of every notebook, grader and demo (a test holds the two equal)."""
+    from scipy.special import gammaincinv
+
+    return float(2.0 * gammaincinv(k / 2, p))
 
 
 def chi2_bounds(dof: int, n_runs: int = 1, alpha: float = 0.05) -> tuple[float, float]:
@@ -74,10 +82,8 @@ def chi2_bounds(dof: int, n_runs: int = 1, alpha: float = 0.05) -> tuple[float, 
         raise ValueError(f"dof, n_runs: must be >= 1, got {dof}, {n_runs}")
     if not 0.0 < alpha < 1.0:
         raise ValueError(f"alpha: must be in (0, 1), got {alpha}")
-    from scipy.stats import chi2
-
     k = dof * n_runs
-    return float(chi2.ppf(alpha / 2, k) / n_runs), float(chi2.ppf(1 - alpha / 2, k) / n_runs)
+    return _chi2_ppf(alpha / 2, k) / n_runs, _chi2_ppf(1 - alpha / 2, k) / n_runs
 
 
 def quadratic_form_inv(

@@ -74,3 +74,18 @@ def test_covariance_fast_path_keeps_the_eigenvalue_rule(n):
             else:
                 with pytest.raises(ValueError, match="C: must be positive"):
                     checks.covariance(C, "C", n, definite=definite)
+
+
+def test_chi2_quantiles_are_scipy_stats_to_the_bit():
+    """gate_threshold and chi2_bounds compute the χ² quantile as scipy.stats.chi2.ppf does,
+    without importing scipy.stats (0.4 s of a fresh process): the same numbers, bit for bit,
+    over the gates and bands the package asks for and beyond."""
+    from scipy.stats import chi2
+
+    for dof in (1, 2, 3, 4, 6, 10, 60, 150, 3000):
+        for prob in (1e-6, 0.0125, 0.025, 0.05, 0.5, 0.9, 0.95, 0.975, 0.99, 0.999, 1 - 1e-9):
+            assert stats.gate_threshold(prob, dof) == float(chi2.ppf(prob, dof))
+    for dof, n, alpha in ((2, 1, 0.05), (3, 20, 0.05), (3, 50, 0.01), (1, 500, 0.1)):
+        lo, hi = stats.chi2_bounds(dof, n, alpha)
+        assert lo == float(chi2.ppf(alpha / 2, dof * n) / n)
+        assert hi == float(chi2.ppf(1 - alpha / 2, dof * n) / n)
