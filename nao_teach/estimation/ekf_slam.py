@@ -874,6 +874,8 @@ def _step_result(out: object, n: int, what: str) -> tuple[Array, Array]:
 
 def _landmark_id(lid: object, what: str) -> int:
     """``lid`` as an int landmark id; TypeError naming ``what`` unless it is an integer."""
+    if type(lid) is int:  # the common case, without the walk through numbers' ABCs
+        return lid
     if isinstance(lid, bool) or not isinstance(lid, numbers.Integral):
         raise TypeError(
             f"EKFSLAM.{what} must be an integer landmark id, got {lid!r} ({type(lid).__name__})"
@@ -945,6 +947,7 @@ class EKFSLAM:
         P0 = np.eye(3) * 1e-6 if pose_cov0 is None else covariance(pose_cov0, "pose_cov0", 3)
         self._covs = fast.CovarianceCache()
         self._rows: fast.RobotRows | None = None  # views of P for the prediction
+        self._rot = np.eye(3)  # F_u of the last prediction (its 2x2 block is rewritten)
         self.extra = extra
         k = 0 if extra is None else extra.size
         self._o = 3 + k  # index of the first landmark coordinate
@@ -1046,7 +1049,9 @@ class EKFSLAM:
         B = None
         if self.extra is not None:
             B = np.asarray(self.extra.input_jacobian(np.array(delta_R, dtype=float)), dtype=float)
-            if B.shape != (3, self.extra.size) or not np.isfinite(B).all():
+            # a finite sum has finite terms (the full test only when it is not: overflow)
+            finite = math.isfinite(np.add.reduce(B, axis=None)) or np.isfinite(B).all()
+            if B.shape != (3, self.extra.size) or not finite:
                 raise ValueError(
                     f"RobotExtraStates.input_jacobian: must return a finite (3, {self.extra.size})"
                     f" array, got {B.shape}"
@@ -1074,11 +1079,13 @@ class EKFSLAM:
             x[0], x[1], x[2] = pose_new
         if B is not None:
             # P ← T P Tᵀ with T = I + E_r (F_u B) E_bᵀ: the pose's dependence on b
-            Mb = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ B
+            rot = self._rot  # F_u = rot(θ) ⊕ 1, in a kept array (cheaper than building it)
+            rot[0, 0], rot[0, 1], rot[1, 0], rot[1, 1] = c, -s, s, c
+            Mb = rot @ B
             b = slice(3, self._o)
             P[:3] += Mb @ P[b]
             P[:, :3] += P[:, b] @ Mb.T
-            P = 0.5 * (P + P.T)
+            np.multiply(P + P.T, 0.5, out=P)  # in place: the robot-row views stay P's
         self._x, self._P = x, P
         self._pose_lin = pose_new
         self._step += 1
@@ -1182,13 +1189,14 @@ class EKFSLAM:
             S = H_r @ PHt[:3] + Rt
             nu = zz - z_hat
             nu[1] = _wrap(nu[1])
+            S = 0.5 * (S + S.T)
         elif lid in self.id_to_index:
             j = self.id_to_index[lid]
+            # S exactly symmetric by construction
             nu, S, PHt = fast.sparse_innovation(x, P, zz, self._o + 2 * j, R, self._lin(j))
         else:
             return self._new_landmark(lid, zz, R)
-        S = 0.5 * (S + S.T)
-        l11, l21, l22 = fast.chol2(S)
+        l11, l21, l22 = chol = fast.chol2(S)
         w0 = float(nu[0]) / l11
         w1 = (float(nu[1]) - l21 * w0) / l22
         d2 = w0 * w0 + w1 * w1
@@ -1227,11 +1235,14 @@ class EKFSLAM:
             else:
                 H = self._row_H(self.id_to_index[lid])
             H, R_ = H[rows], R_[rows, rows]
+        both = rows.start == 0
         self._x, self._P, nis = fast.correct(
-            x, P, nu[rows], S[rows, rows], PHt[:, rows], self.settings.joseph, H, R_
+            *(x, P, nu[rows], S[rows, rows], PHt[:, rows], self.settings.joseph, H, R_),
+            inplace=True,
+            chol=chol if both else None,
         )
         self.updates += 1
-        if rows.start == 0:
+        if both:
             self.nis.append(nis)
         return self._confirm(lid)
 
@@ -1319,10 +1330,30 @@ class EKFSLAM:
         return "updated"
 
     def update_heading(self, nu: float, var: float, *, gate_prob: float | None = None) -> str:
-        """:meth:`update_scalar` of a direct heading measurement (``H = e_θ``), e.g. a wall."""
-        H = np.zeros(self._o)
-        H[2] = 1.0
-        return self.update_scalar(nu, H, var, gate_prob=gate_prob)
+        """:meth:`update_scalar` of a direct heading measurement (``H = e_θ``), e.g. a wall.
+
+        The same update written for that H, without building it: ``P Hᵀ`` is P's heading
+        column, ``S = P_θθ + var``, ``K = P Hᵀ / S`` and ``K S Kᵀ`` its outer product over S (a
+        test holds it equal, bit for bit, to :meth:`update_scalar` with ``H = e_θ``). State and
+        covariance are corrected in place.
+        """
+        nu = finite_real(nu, "EKFSLAM.update_heading: nu")
+        var = finite_real(var, "EKFSLAM.update_heading: var", positive=True)
+        x, P = self._x, self._P
+        S = P.item(2, 2) + var
+        gate = self._gate1 if gate_prob is None else gate_threshold(gate_prob, 1)
+        if not nu * nu <= gate * S:
+            self.rejected += 1
+            return "rejected"
+        if not S > 0.0:
+            raise ValueError("S = H P Hᵀ + R: not positive definite")
+        l11 = math.sqrt(S)  # S = l11², as fast.correct factors a 1x1 S
+        U = P[:, 2] / l11  # P Hᵀ / l11 (a new array: P changes below)
+        x += U * (nu / l11)  # eq. 5: K ν = U w, w = ν / l11
+        x[2] = _wrap(x.item(2))
+        P -= U[:, None] * U  # eq. 6: K S Kᵀ = U Uᵀ (exactly symmetric)
+        self.updates += 1
+        return "updated"
 
     def _expire_tentative(self) -> None:
         """Track quality: drop the tentative landmarks not re-sighted within the age limit."""
@@ -1401,12 +1432,12 @@ class EKFSLAM:
         self._m_first = np.vstack((self._m_first, self._x[-2:]))
 
     # -- unknown association
-    def _d2_all(self, z: Array, R: Array) -> Array:
-        """(L,) squared Mahalanobis distances of ``z`` to every mapped landmark, in one pass
+    def _d2_all(self, z: Array, R: Array) -> list[float]:
+        """L squared Mahalanobis distances of ``z`` to every mapped landmark, in one pass
         (the scan gate of :func:`~nao_teach.estimation._ekf_fast.scan_d2` with one row)."""
         lin = (self._pose_lin, self._m_first) if self._fej else None
         rows, _ = fast.scan_d2(self._x, self._P, z[None], [z.tolist()], R, self._o, lin)
-        return np.array(rows[0])
+        return rows[0]
 
     def _fresh_id(self) -> int:
         lid = self._next_unknown
@@ -1461,7 +1492,7 @@ class EKFSLAM:
         if status == "ambiguous":
             self.ambiguous += 1
             return None, "ambiguous"
-        if status == "new" and d2.size and d2.min() <= max(thr, self._new_gate):
+        if status == "new" and len(d2) and np.min(d2) <= max(thr, self._new_gate):
             status = "unmatched"  # too far to match, too near to be a new landmark
         if status == "match":
             lid = self._index_to_id[j]
