@@ -20,7 +20,7 @@ from scipy.optimize import linear_sum_assignment
 
 from ..checks import is_finite_real
 from ..estimation.ekf_slam import LandmarkMeasurement
-from ..geometry import wrap_angle
+from ..geometry import wrap_angle, wrap_angle_scalar
 from ..hardware import URG_STEP
 from .kmeans import KMeans, choose_k
 from .objects import (
@@ -119,9 +119,48 @@ def match_by_bearing(
         with np.errstate(invalid="ignore"):
             far = np.abs(dr[:, None] - orr[None, :]) > range_gate[0] + range_gate[1] * dr[:, None]
         ok &= ~(far & np.isfinite(dr)[:, None])
+    return _assign(cost, ok)
+
+
+def _assign(cost: Array, ok: NDArray[np.bool_]) -> list[tuple[int, int]]:
+    """The admissible pairs ``(i, j)`` (``ok``) of a least-``cost`` one-to-one assignment."""
     big = 1e6 + cost.max()
     rows, cols = linear_sum_assignment(np.where(ok, cost, big))
     return [(int(i), int(j)) for i, j in zip(rows, cols, strict=True) if ok[i, j]]
+
+
+def _match_by_bearing_floats(
+    det_bearings: list[float],
+    obj_bearings: list[float],
+    max_diff: float,
+    det_ranges: list[float],
+    obj_ranges: list[float],
+    range_gate: tuple[float, float],
+) -> list[tuple[int, int]]:
+    """:func:`match_by_bearing` of a few detections and objects given as float lists (the
+    mission's every period: numpy's per-call cost dominates at this size).
+
+    The cost and gate are the same numbers, worked out in floats
+    (:func:`~nao_teach.geometry.wrap_angle_scalar`); when the admissible pairs are already one
+    to one (each detection and object in at most one), they are the answer: an assignment
+    that dropped one of them would pay the gated-out cost instead, more than all admissible
+    costs together. Otherwise the Hungarian assignment of :func:`match_by_bearing` decides.
+    """
+    if not det_bearings or not obj_bearings:
+        return []
+    g0, g1 = range_gate
+    cost = [[abs(wrap_angle_scalar(a - b)) for b in obj_bearings] for a in det_bearings]
+    ok = []
+    for ci, dr in zip(cost, det_ranges, strict=True):
+        okr = [c <= max_diff for c in ci]
+        if math.isfinite(dr):  # a detection with a range: gate the objects' ranges too
+            lim = g0 + g1 * dr
+            okr = [o and not abs(dr - r) > lim for o, r in zip(okr, obj_ranges, strict=True)]
+        ok.append(okr)
+    pairs = [(i, j) for i, okr in enumerate(ok) for j, o in enumerate(okr) if o]
+    if len({i for i, _ in pairs}) == len(pairs) == len({j for _, j in pairs}):
+        return pairs
+    return _assign(np.array(cost), np.array(ok))
 
 
 def _radius_of(cfg: FusionConfig, lid: int) -> float | None:
@@ -151,12 +190,12 @@ def fuse(
     cfg = cfg or FusionConfig()
     dets = list(detections)
     objs = list(objects)
-    pairs = match_by_bearing(
-        [d.bearing for d in dets],
-        [o.bearing for o in objs],
+    pairs = _match_by_bearing_floats(
+        [float(d.bearing) for d in dets],
+        [float(o.bearing) for o in objs],
         cfg.max_bearing_diff,
-        [np.nan if d.range is None else d.range for d in dets],
-        [o.range for o in objs],
+        [math.nan if d.range is None else float(d.range) for d in dets],
+        [float(o.range) for o in objs],
         cfg.range_gate,
     )
     meas: list[LandmarkMeasurement] = []
@@ -269,11 +308,26 @@ def scan_objects(
     cfg = cfg or PerceptionConfig()
     if segments is None:
         segments = segment(scan, cfg.segment)
+    return _scan_objects(scan, camera_bearings, cfg, segments)[0]
+
+
+def _scan_objects(
+    scan: Scan,
+    camera_bearings: Sequence[float] | None,
+    cfg: PerceptionConfig,
+    segments: list[NDArray[np.int64]],
+    exact_angles: bool = False,
+) -> tuple[list[LaserObject], list[tuple[float, float]]]:
+    """:func:`scan_objects`, with each object's least and largest point bearing [rad].
+
+    ``exact_angles``: the scan's angles are ``arctan2`` of its points (:func:`_scan_of_points`),
+    so an object's bearings are read from them instead of computed again.
+    """
     extents = segment_extents(scan.points, segments)
     keep = [i for i, e in enumerate(extents) if e <= cfg.max_object_size]
     segs = [segments[i] for i in keep]
     if not segs:
-        return []
+        return [], []
     pts = scan.points[np.concatenate(segs)]
     n_pts = pts.shape[0]  # the points of one scan are distinct (one per bearing)
     if not np.isfinite(pts).all():  # checked once here, not again for each object
@@ -304,10 +358,12 @@ def scan_objects(
             k = lo
     k = min(max(k, len(segs)), n_pts)
     seg_of = None
+    means = None
     if k == len(segs):
         # The segments are the clusters' starting means: k-means (eqs. 7–8) only polishes them.
         # sum / n: what .mean gives, bit for bit, without its per-call overhead (hot path)
-        init = np.array([scan.points[s].sum(axis=0) / len(s) for s in segs])
+        means = [scan.points[s].sum(axis=0) / len(s) for s in segs]
+        init = np.array(means)
         seg_of = np.repeat(np.arange(k), [len(s) for s in segs])
         if _segments_are_the_clusters(pts, init, seg_of):
             labels = seg_of  # what k-means converges to from there, at its first assignment
@@ -318,11 +374,31 @@ def scan_objects(
     if labels is seg_of:  # the clusters are the segments: contiguous runs of pts (checked)
         ends = np.cumsum([len(s) for s in segs]).tolist()
         groups = [pts[a:b] for a, b in zip([0, *ends[:-1]], ends, strict=True)]
+        if exact_angles:  # a segment's bearings increase: its first and last are the extremes
+            a_ends = scan.angles[[i for s in segs for i in (s[0], s[-1])]].tolist()
+            spans = list(zip(a_ends[::2], a_ends[1::2], strict=True))
     else:
-        groups = [pts[labels == i] for i in range(k)]
-        groups = [g for g in groups if len(g)]
-    objs = [_object_from_points(g, None, cfg.objects) for g in groups]
-    return sorted(objs, key=lambda o: o.bearing)
+        means = None
+        ang = scan.angles[np.concatenate(segs)] if exact_angles else None
+        sel = [labels == i for i in range(k)]
+        sel = [m for m in sel if m.any()]
+        groups = [pts[m] for m in sel]
+        if ang is not None:
+            spans = [(float(g.min()), float(g.max())) for g in (ang[m] for m in sel)]
+    if not exact_angles:
+        spans = [None] * len(groups)
+    if means is None:
+        means = [None] * len(groups)
+    objs = [
+        _object_from_points(g, None, cfg.objects, mu, sp)
+        for g, mu, sp in zip(groups, means, spans, strict=True)
+    ]
+    order = sorted(range(len(objs)), key=lambda i: objs[i].bearing)
+    out = [objs[i] for i in order]
+    if not exact_angles:
+        return out, []
+    spans = [spans[i] for i in order]
+    return out, spans
 
 
 def _segments_are_the_clusters(
@@ -494,6 +570,15 @@ def _scan_of_points(P: Array) -> Scan:
     return Scan(P[order], ranges[order], angles[order])
 
 
+def _nearest_in_bearing(objs: Sequence[LaserObject], bearing: float) -> LaserObject:
+    """The first of ``objs`` nearest ``bearing`` [rad] (the first with exactly that bearing)."""
+    b = float(bearing)
+    for o in objs:
+        if o.bearing == b:
+            return o
+    return min(objs, key=lambda o: abs(wrap_angle_scalar(o.bearing - b)))
+
+
 def _camera_only(detections: Sequence[Detection], cfg: LaserSettings) -> list[LandmarkMeasurement]:
     """No laser: a measurement per detection that knows its range (from the mark's size)."""
     out = []
@@ -546,19 +631,16 @@ def perceive_points(
     pcfg = PerceptionConfig(max_object_size=cfg.max_object_size, objects=cfg.objects)
     segs = segment(scan, pcfg.segment)
     walls = wall_directions(scan.points, segs)
-    objs = scan_objects(scan, [d.bearing for d in dets] if dets else None, pcfg, segs)
+    cam = [d.bearing for d in dets] if dets else None
+    objs, spans = _scan_objects(scan, cam, pcfg, segs, exact_angles=True)
     lo = max(float(cfg.laser_angle[0]), -LASER_EDGE) + 3 * URG_STEP
     hi = min(float(cfg.laser_angle[1]), LASER_EDGE) - 3 * URG_STEP
-
-    def inside(o: LaserObject) -> bool:
-        a = np.arctan2(o.points[:, 1], o.points[:, 0])
-        return bool(a.min() > lo and a.max() < hi)
-
-    candidates = [o for o in objs if inside(o)]
+    # an object cut by the edge of the opening (its points' bearings reach it) is dropped
+    candidates = [o for o, (a0, a1) in zip(objs, spans, strict=True) if a0 > lo and a1 < hi]
     meas, rest = fuse(dets, candidates, pcfg.fusion, cfg.objects)
     out: list[LandmarkMeasurement] = []
-    for m in meas:  # m carries its object's bearing exactly
-        o = min(candidates, key=lambda o: abs(float(wrap_angle(o.bearing - m.bearing))))
+    for m in meas:  # m carries its object's bearing exactly: the first such candidate
+        o = _nearest_in_bearing(candidates, m.bearing)
         z, R = known_radius_measurement(o.points, mark_radius(m.id), cfg)
         out.append(LandmarkMeasurement(z, R, m.id))
     obs, radii = [], []

@@ -133,7 +133,13 @@ def fit_circle_kasa(points: ArrayLike) -> tuple[Array, float, float]:
 
 def _kasa(p: Array, mu: Array) -> tuple[Array, float, float]:
     """:func:`fit_circle_kasa` of valid points ``p`` (n >= 3, 2) with their mean ``mu`` (2,)."""
-    q = p - mu  # centred: better conditioned
+    cx, cy, rho, rms = _kasa_centred(p - mu)  # centred: better conditioned
+    return np.array([cx, cy]) + mu, rho, rms
+
+
+def _kasa_centred(q: Array) -> tuple[float, float, float, float]:
+    """Kåsa's fit of centred points ``q`` (n >= 3, 2): centre ``(cx, cy)`` relative to their
+    mean [m], radius [m], rms geometric residual [m]."""
     # Normal equations of min ‖[2q 1] s − ‖q‖²‖ (3 × 3, solved directly: fast on small sets).
     x, y = q[:, 0], q[:, 1]
     z = x * x + y * y
@@ -151,7 +157,7 @@ def _kasa(p: Array, mu: Array) -> tuple[Array, float, float]:
     rho = math.sqrt(r2)
     e = np.sqrt((x - cx) ** 2 + (y - cy) ** 2) - rho
     rms = math.sqrt(float(e @ e) / n)
-    return np.array([cx, cy]) + mu, rho, rms
+    return cx, cy, rho, rms
 
 
 def fit_circle_known_radius(
@@ -261,10 +267,18 @@ def range_bearing_cov(center: ArrayLike, cov_xy: ArrayLike, cfg: ObjectConfig) -
     floor ``diag(σ_r², σ_φ²)`` — the spread of a few points can be tiny, the laser is not.
     """
     x, y = (float(v) for v in np.asarray(center, dtype=float))
+    (sxx, sxy), (syx, syy) = np.asarray(cov_xy, dtype=float).tolist()
+    return _range_bearing_cov(x, y, sxx, sxy, syx, syy, cfg)
+
+
+def _range_bearing_cov(
+    x: float, y: float, sxx: float, sxy: float, syx: float, syy: float, cfg: ObjectConfig
+) -> Array:
+    """:func:`range_bearing_cov` of a centre ``(x, y)`` and ``cov_xy = [[sxx, sxy], [syx, syy]]``
+    given as floats (the hot path's objects: no arrays to unpack)."""
     r2 = max(x * x + y * y, 1e-12)
     r = math.sqrt(r2)
     sr = max(cfg.sigma_r_min, cfg.sigma_r_rel * r)
-    (sxx, sxy), (syx, syy) = np.asarray(cov_xy, dtype=float).tolist()
     # J Σ Jᵀ with J = [[x/r, y/r], [−y/r², x/r²]], written out (2 × 2)
     j00, j01, j10, j11 = x / r, y / r, -y / r2, x / r2
     t00, t01 = j00 * sxx + j01 * syx, j00 * sxy + j01 * syy
@@ -302,38 +316,57 @@ def object_from_points(
     return _object_from_points(p, radius, cfg or ObjectConfig())
 
 
-def _object_from_points(p: Array, radius: float | None, cfg: ObjectConfig) -> LaserObject:
-    """:func:`object_from_points` of points already checked: (n >= 1, 2) finite floats."""
+def _object_from_points(
+    p: Array,
+    radius: float | None,
+    cfg: ObjectConfig,
+    centroid: Array | None = None,
+    span: tuple[float, float] | None = None,
+) -> LaserObject:
+    """:func:`object_from_points` of points already checked: (n >= 1, 2) finite floats.
+
+    ``centroid``: ``p.sum(axis=0) / n`` when the caller has it; ``span``: the least and the
+    largest of ``arctan2(p[:, 1], p[:, 0])`` when the caller has them (a scan's own angles).
+    """
     n = p.shape[0]
-    centroid = p.sum(axis=0) / n  # .mean's value without its call overhead
-    center, rho, method = centroid, None, "centroid"
+    if centroid is None:
+        centroid = p.sum(axis=0) / n  # .mean's value without its call overhead
+    q = p - centroid
+    mx, my = centroid.tolist()
+    (cx, cy), rho, method = (mx, my), None, "centroid"
     if radius is not None:
-        center, _ = fit_circle_known_radius(p, radius)
+        cx, cy = fit_circle_known_radius(p, radius)[0].tolist()
         rho, method = float(radius), "known_radius"
     elif n >= cfg.min_points_circle:
         try:
-            c, r, rms = _kasa(p, centroid)
+            kx, ky, r, rms = _kasa_centred(q)
         except ValueError:
-            c = None
+            r = math.nan
+        else:
+            kx, ky = kx + mx, ky + my  # np.array([kx, ky]) + mu, as floats
         if (
-            c is not None
-            and cfg.min_radius <= r <= cfg.max_radius
+            cfg.min_radius <= r <= cfg.max_radius
             and rms <= cfg.max_fit_rms
-            and math.hypot(*c) > math.hypot(*centroid)
+            and math.hypot(kx, ky) > math.hypot(mx, my)
         ):
-            center, rho, method = c, r, "circle"
-    q = p - centroid
-    spread = (q.T @ q) / (n - 1) if n >= 2 else np.zeros((2, 2))
-    cov = range_bearing_cov(center, spread / n, cfg)
-    ang = np.arctan2(p[:, 1], p[:, 0])
-    cx, cy = float(center[0]), float(center[1])
+            (cx, cy), rho, method = (kx, ky), r, "circle"
+    if n >= 2:
+        # the spread of the points over n: (qᵀq / (n − 1)) / n, entry by entry
+        (sxx, sxy), (syx, syy) = (q.T @ q).tolist()
+        m = n - 1
+        cov = _range_bearing_cov(cx, cy, sxx / m / n, sxy / m / n, syx / m / n, syy / m / n, cfg)
+    else:
+        cov = _range_bearing_cov(cx, cy, 0.0, 0.0, 0.0, 0.0, cfg)
+    if span is None:
+        ang = np.arctan2(p[:, 1], p[:, 0])
+        span = (ang.min(), ang.max())
     return LaserObject(
         center=np.array([cx, cy]),
         range=math.hypot(cx, cy),
         bearing=math.atan2(cy, cx),
         cov=cov,
         radius=rho,
-        width=float(ang.max() - ang.min() + cfg.sigma_phi),
+        width=float(span[1] - span[0] + cfg.sigma_phi),
         n_points=n,
         method=method,
         points=p,

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -285,3 +287,28 @@ def test_skipping_the_choice_of_k_when_it_cannot_matter_changes_nothing(monkeypa
                 assert np.array_equal(a.points, b.points)
                 assert np.array_equal(a.center, b.center) and np.array_equal(a.cov, b.cov)
     assert skipped > 0 and searched > 0
+
+
+def test_float_matching_equals_match_by_bearing():
+    """The mission's float matching gives match_by_bearing's pairs: random detections and
+    objects (conflicts, where the Hungarian assignment decides, and one-to-one gates), ranges
+    known or NaN."""
+    from nao_teach.perception.fusion import _match_by_bearing_floats
+
+    rng = np.random.default_rng(3)
+    n_direct = n_hungarian = 0
+    for _ in range(400):
+        nd, no = rng.integers(0, 5), rng.integers(0, 6)
+        db, ob = rng.uniform(-1.0, 1.0, nd).tolist(), rng.uniform(-1.0, 1.0, no).tolist()
+        dr = [float(v) if rng.random() < 0.5 else math.nan for v in rng.uniform(0.2, 3.0, nd)]
+        orr = rng.uniform(0.2, 3.0, no).tolist()
+        gate = float(rng.choice([0.05, 0.3, 1.0]))
+        ref = match_by_bearing(db, ob, gate, dr, orr, (0.15, 0.25))
+        got = _match_by_bearing_floats(db, ob, gate, dr, orr, (0.15, 0.25))
+        assert got == ref
+        ok = [(i, j) for i in range(nd) for j in range(no) if abs(db[i] - ob[j]) <= gate]
+        if len({i for i, _ in ok}) < len(ok) or len({j for _, j in ok}) < len(ok):
+            n_hungarian += 1
+        else:
+            n_direct += 1
+    assert n_direct > 50 and n_hungarian > 50
