@@ -35,12 +35,13 @@ from .objects import (
 from .scan import (
     Scan,
     SegmentConfig,
+    _extents,
+    _segment_bounds,
+    _segment_ends,
+    _wall_directions,
     filter_angle,
     filter_range,
     rows_to_scan,
-    segment,
-    segment_extents,
-    wall_directions,
 )
 from .vision import NAO_HFOV, Detection
 
@@ -307,40 +308,49 @@ def scan_objects(
     """
     cfg = cfg or PerceptionConfig()
     if segments is None:
-        segments = segment(scan, cfg.segment)
-    return _scan_objects(scan, camera_bearings, cfg, segments)[0]
+        bounds = _segment_bounds(scan, cfg.segment)
+    else:  # the segments' points, in their order, as one scan of contiguous segments
+        idx = np.concatenate(segments) if segments else np.zeros(0, dtype=np.intp)
+        scan = Scan(scan.points[idx], scan.ranges[idx], scan.angles[idx], scan.n_dropped)
+        stops = np.cumsum([len(s) for s in segments]).tolist()
+        bounds = list(zip([0, *stops[:-1]], stops, strict=True))
+    ends = _segment_ends(scan.points, bounds)
+    return _scan_objects(scan, camera_bearings, cfg, bounds, ends)[0]
 
 
 def _scan_objects(
     scan: Scan,
     camera_bearings: Sequence[float] | None,
     cfg: PerceptionConfig,
-    segments: list[NDArray[np.int64]],
+    bounds: list[tuple[int, int]],
+    ends: list[list[float]],
     exact_angles: bool = False,
 ) -> tuple[list[LaserObject], list[tuple[float, float]]]:
-    """:func:`scan_objects`, with each object's least and largest point bearing [rad].
-
-    ``exact_angles``: the scan's angles are ``arctan2`` of its points (:func:`_scan_of_points`),
-    so an object's bearings are read from them instead of computed again.
+    """:func:`scan_objects` of the segments ``scan[a:b]`` of ``bounds`` (their
+    :func:`~nao_teach.perception.scan._segment_ends` given), with each object's least and
+    largest point bearing [rad] when ``exact_angles``: the scan's angles are then ``arctan2``
+    of its points (:func:`_scan_of_points`), so they are read, not computed again.
     """
-    extents = segment_extents(scan.points, segments)
+    extents = _extents(ends, [b - a for a, b in bounds])
     keep = [i for i, e in enumerate(extents) if e <= cfg.max_object_size]
-    segs = [segments[i] for i in keep]
+    segs = [bounds[i] for i in keep]
     if not segs:
         return [], []
-    pts = scan.points[np.concatenate(segs)]
+    P = scan.points
+    parts = [P[a:b] for a, b in segs]
+    pts = np.concatenate(parts) if len(parts) > 1 else parts[0].copy()
     n_pts = pts.shape[0]  # the points of one scan are distinct (one per bearing)
     if not np.isfinite(pts).all():  # checked once here, not again for each object
         raise ValueError("scan_objects: the scan's points contain NaN/inf")
-    if camera_bearings is not None:
+    lengths = [b - a for a, b in segs]
+    if camera_bearings is not None or exact_angles:
         # a few detections and segments: counted in floats (numpy's per-call cost dominates)
+        a_ends = scan.angles[[i for a, b in segs for i in (a, b - 1)]].tolist()
+        spans = list(zip(a_ends[::2], a_ends[1::2], strict=True))
+    if camera_bearings is not None:
         cam = np.asarray(camera_bearings, dtype=float).reshape(-1).tolist()
         gate = cfg.fusion.max_bearing_diff
-        ends = scan.angles[[i for s in segs for i in (s[0], s[-1])]].tolist()
-        k = sum(
-            max(1, sum(lo - gate <= c <= hi + gate for c in cam))
-            for lo, hi in zip(ends[::2], ends[1::2], strict=True)
-        )
+        k = sum(max(1, sum(lo - gate <= c <= hi + gate for c in cam)) for lo, hi in spans)
     elif all(extents[i] <= cfg.single_object_size for i in keep):
         k = len(segs)  # every segment is too small to hold two objects: nothing to choose
     else:
@@ -358,13 +368,13 @@ def _scan_objects(
             k = lo
     k = min(max(k, len(segs)), n_pts)
     seg_of = None
-    means = None
+    means: list[Array | None] | None = None
     if k == len(segs):
         # The segments are the clusters' starting means: k-means (eqs. 7–8) only polishes them.
         # sum / n: what .mean gives, bit for bit, without its per-call overhead (hot path)
-        means = [scan.points[s].sum(axis=0) / len(s) for s in segs]
+        means = [g.sum(axis=0) / len(g) for g in parts]
         init = np.array(means)
-        seg_of = np.repeat(np.arange(k), [len(s) for s in segs])
+        seg_of = np.repeat(np.arange(k), lengths)
         if _segments_are_the_clusters(pts, init, seg_of):
             labels = seg_of  # what k-means converges to from there, at its first assignment
         else:
@@ -372,33 +382,23 @@ def _scan_objects(
     else:
         labels = KMeans(k, n_init=cfg.n_init, random_state=cfg.seed).fit(pts).labels_
     if labels is seg_of:  # the clusters are the segments: contiguous runs of pts (checked)
-        ends = np.cumsum([len(s) for s in segs]).tolist()
-        groups = [pts[a:b] for a, b in zip([0, *ends[:-1]], ends, strict=True)]
-        if exact_angles:  # a segment's bearings increase: its first and last are the extremes
-            a_ends = scan.angles[[i for s in segs for i in (s[0], s[-1])]].tolist()
-            spans = list(zip(a_ends[::2], a_ends[1::2], strict=True))
+        stops = np.cumsum(lengths).tolist()
+        groups = [pts[a:b] for a, b in zip([0, *stops[:-1]], stops, strict=True)]
     else:
         means = None
-        ang = scan.angles[np.concatenate(segs)] if exact_angles else None
-        sel = [labels == i for i in range(k)]
-        sel = [m for m in sel if m.any()]
+        sel = [m for m in (labels == i for i in range(k)) if m.any()]
         groups = [pts[m] for m in sel]
-        if ang is not None:
-            spans = [(float(g.min()), float(g.max())) for g in (ang[m] for m in sel)]
+        if exact_angles:  # a cluster's points keep the scan's order: its bearings increase
+            ang = scan.angles[np.concatenate([np.arange(a, b) for a, b in segs])]
+            spans = [(float(g[0]), float(g[-1])) for g in (ang[m] for m in sel)]
     if not exact_angles:
         spans = [None] * len(groups)
-    if means is None:
-        means = [None] * len(groups)
     objs = [
         _object_from_points(g, None, cfg.objects, mu, sp)
-        for g, mu, sp in zip(groups, means, spans, strict=True)
+        for g, mu, sp in zip(groups, means or [None] * len(groups), spans, strict=True)
     ]
     order = sorted(range(len(objs)), key=lambda i: objs[i].bearing)
-    out = [objs[i] for i in order]
-    if not exact_angles:
-        return out, []
-    spans = [spans[i] for i in order]
-    return out, spans
+    return [objs[i] for i in order], [spans[i] for i in order] if exact_angles else []
 
 
 def _segments_are_the_clusters(
@@ -629,10 +629,11 @@ def perceive_points(
     scan = _scan_of_points(P)
     # no landmark radii for fuse: known_radius_measurement fits each match once
     pcfg = PerceptionConfig(max_object_size=cfg.max_object_size, objects=cfg.objects)
-    segs = segment(scan, pcfg.segment)
-    walls = wall_directions(scan.points, segs)
+    bounds = _segment_bounds(scan, pcfg.segment)
+    ends = _segment_ends(scan.points, bounds)
+    walls = _wall_directions(scan.points, bounds, ends)
     cam = [d.bearing for d in dets] if dets else None
-    objs, spans = _scan_objects(scan, cam, pcfg, segs, exact_angles=True)
+    objs, spans = _scan_objects(scan, cam, pcfg, bounds, ends, exact_angles=True)
     lo = max(float(cfg.laser_angle[0]), -LASER_EDGE) + 3 * URG_STEP
     hi = min(float(cfg.laser_angle[1]), LASER_EDGE) - 3 * URG_STEP
     # an object cut by the edge of the opening (its points' bearings reach it) is dropped

@@ -213,7 +213,7 @@ def breakpoint_threshold(r_prev: ArrayLike, dphi: ArrayLike, cfg: SegmentConfig)
     r_prev : (N,) range of the earlier point of each pair [m]
     dphi : (N,) angle between the two beams [rad] (> 0)
     """
-    lam = np.deg2rad(cfg.incidence_deg)
+    lam = math.radians(cfg.incidence_deg)  # np.deg2rad's product, without its call
     d = np.asarray(dphi, dtype=float)
     # Cap Δφ below λ so the denominator stays positive (wide gaps are caught by max_gap_steps).
     d = np.minimum(d, 0.5 * lam)
@@ -243,12 +243,21 @@ def breakpoints(scan: Scan, cfg: SegmentConfig | None = None) -> NDArray[np.bool
     n = len(scan)
     if n < 2:
         return np.zeros(0, dtype=bool)
-    dphi = np.diff(scan.angles)
+    a, p = scan.angles, scan.points
+    dphi = a[1:] - a[:-1]  # np.diff's numbers, without its call overhead (every scan)
     step = _median(dphi) if n > 2 else float(dphi[0])
     step = step if step > 0 else URG_STEP
-    gap = np.hypot(*np.diff(scan.points, axis=0).T)
-    thr = breakpoint_threshold(scan.ranges[:-1], dphi, cfg)
-    return (gap > thr) | (dphi > cfg.max_gap_steps * step)
+    d = p[1:] - p[:-1]
+    gap = np.hypot(d[:, 0], d[:, 1])
+    out = dphi > cfg.max_gap_steps * step
+    floor = 3.0 * cfg.sigma_r
+    if dphi.min() >= 0.0:
+        # Beams in order of angle: every Δφ >= 0, so D_max >= 3σ_r and only the pairs further
+        # apart than that can break; their D_max are the same numbers, computed on fewer pairs.
+        i = np.flatnonzero(gap > floor)
+        out[i] |= gap[i] > breakpoint_threshold(scan.ranges[i], dphi[i], cfg)
+        return out
+    return (gap > breakpoint_threshold(scan.ranges[:-1], dphi, cfg)) | out
 
 
 def segment(scan: Scan, cfg: SegmentConfig | None = None) -> list[NDArray[np.int64]]:
@@ -260,14 +269,16 @@ def segment(scan: Scan, cfg: SegmentConfig | None = None) -> list[NDArray[np.int
     ``cfg.min_points`` points, in order of increasing angle (right to left). Empty for an empty
     scan or when nothing is large enough.
     """
-    cfg = cfg or SegmentConfig()
+    return [np.arange(a, b) for a, b in _segment_bounds(scan, cfg or SegmentConfig())]
+
+
+def _segment_bounds(scan: Scan, cfg: SegmentConfig) -> list[tuple[int, int]]:
+    """:func:`segment` as ``(start, stop)`` index bounds: segment i is ``scan[start:stop]``."""
     n = len(scan)
     if n == 0:
         return []
-    cuts = np.flatnonzero(breakpoints(scan, cfg)) + 1
-    starts = np.concatenate([[0], cuts])
-    ends = np.concatenate([cuts, [n]])
-    return [np.arange(s, e) for s, e in zip(starts, ends, strict=True) if e - s >= cfg.min_points]
+    cuts = (np.flatnonzero(breakpoints(scan, cfg)) + 1).tolist()
+    return [(a, b) for a, b in zip([0, *cuts], [*cuts, n], strict=True) if b - a >= cfg.min_points]
 
 
 def segment_extent(points: ArrayLike) -> float:
@@ -300,8 +311,19 @@ def segment_extents(points: ArrayLike, segs: list[NDArray[np.int64]]) -> list[fl
     if not segs:
         return []
     q = np.asarray(points, dtype=float)[[i for s in segs for i in (s[0], s[-1], s[len(s) // 2])]]
-    q = q.tolist()
-    return [_extent3(*q[3 * j : 3 * j + 3]) if len(s) >= 2 else 0.0 for j, s in enumerate(segs)]
+    return _extents(q.tolist(), [len(s) for s in segs])
+
+
+def _extents(q: list[list[float]], lengths: list[int]) -> list[float]:
+    """Extents [m] of segments of ``lengths`` points from their first, last and middle points
+    ``q`` (3 rows a segment, as :func:`_segment_ends` gives them)."""
+    return [_extent3(*q[3 * j : 3 * j + 3]) if n >= 2 else 0.0 for j, n in enumerate(lengths)]
+
+
+def _segment_ends(points: Array, bounds: list[tuple[int, int]]) -> list[list[float]]:
+    """The first, last and middle points ``[x, y]`` [m] of each segment ``points[a:b]`` of
+    ``bounds``, 3 rows a segment (one gather for the extents and the walls)."""
+    return points[[i for a, b in bounds for i in (a, b - 1, a + (b - a) // 2)]].tolist()
 
 
 def wall_directions(
@@ -326,16 +348,36 @@ def wall_directions(
             continue
         (x0, y0), (x1, y1) = P[[sgi[0], sgi[-1]]].tolist()
         length = math.hypot(x1 - x0, y1 - y0)
-        if length < min_length:
-            continue
-        pts = P[sgi]
-        c = pts - pts.sum(axis=0) / len(pts)  # .mean's value, without its call overhead
-        (a, b), (_, d) = (c.T @ c / len(c)).tolist()
-        # the 2 × 2 scatter's eigen-decomposition in closed form: the smaller eigenvalue (the
-        # variance across the principal line) and the principal direction ½ atan2(2b, a − d)
-        w0 = 0.5 * (a + d) - math.hypot(0.5 * (a - d), b)
-        if math.sqrt(max(w0, 0.0)) > 0.01:
-            continue
-        ang = 0.5 * math.atan2(2.0 * b, a - d)
-        out.append(((ang + math.pi / 2) % math.pi - math.pi / 2, length))
+        if not length < min_length and (wall := _straight_wall(P[sgi], length)) is not None:
+            out.append(wall)
     return np.array(out).reshape(-1, 2)
+
+
+def _wall_directions(
+    P: Array, bounds: list[tuple[int, int]], ends: list[list[float]], min_length: float = 0.8
+) -> Array:
+    """:func:`wall_directions` of the segments ``P[a:b]`` of ``bounds``, their
+    :func:`_segment_ends` given."""
+    out = []
+    for j, (a, b) in enumerate(bounds):
+        if b - a < 15:
+            continue
+        (x0, y0), (x1, y1) = ends[3 * j], ends[3 * j + 1]
+        length = math.hypot(x1 - x0, y1 - y0)
+        if not length < min_length and (wall := _straight_wall(P[a:b], length)) is not None:
+            out.append(wall)
+    return np.array(out).reshape(-1, 2)
+
+
+def _straight_wall(pts: Array, length: float) -> tuple[float, float] | None:
+    """``(angle mod π, length)`` of a long enough segment's points (n, 2) [m] when they are
+    straight (:func:`wall_directions`), else None."""
+    c = pts - pts.sum(axis=0) / len(pts)  # .mean's value, without its call overhead
+    (a, b), (_, d) = (c.T @ c / len(c)).tolist()
+    # the 2 × 2 scatter's eigen-decomposition in closed form: the smaller eigenvalue (the
+    # variance across the principal line) and the principal direction ½ atan2(2b, a − d)
+    w0 = 0.5 * (a + d) - math.hypot(0.5 * (a - d), b)
+    if math.sqrt(max(w0, 0.0)) > 0.01:
+        return None
+    ang = 0.5 * math.atan2(2.0 * b, a - d)
+    return ((ang + math.pi / 2) % math.pi - math.pi / 2, length)

@@ -312,3 +312,21 @@ def test_float_matching_equals_match_by_bearing():
         else:
             n_direct += 1
     assert n_direct > 50 and n_hungarian > 50
+
+
+def test_scan_objects_with_its_segments_given_is_the_same():
+    """scan_objects(segments=segment(scan)) gives the objects it finds on its own (the given
+    segments are gathered into a scan of contiguous runs), with and without a camera count."""
+    from nao_teach.perception import fusion
+    from nao_teach.perception.scan import segment
+
+    for seed in range(4):
+        scan = fusion._scan_of_points(_touching_objects_scan(np.random.default_rng(seed)))
+        segs = segment(scan)
+        for cam in (None, [-1.0, -0.5, 0.0, 0.5, 1.0]):
+            a = fusion.scan_objects(scan, cam, PerceptionConfig())
+            b = fusion.scan_objects(scan, cam, PerceptionConfig(), segments=segs)
+            assert len(a) == len(b) > 0
+            for u, v in zip(a, b, strict=True):
+                assert np.array_equal(u.points, v.points) and np.array_equal(u.cov, v.cov)
+                assert u.bearing == v.bearing and u.width == v.width

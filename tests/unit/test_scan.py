@@ -160,3 +160,37 @@ def test_median_is_numpys_bit_for_bit():
         assert _median(v) == float(np.median(v))
         v[rng.integers(n)] = np.nan
         assert np.isnan(_median(v)) and np.isnan(np.median(v))
+
+
+def test_breakpoints_equal_the_threshold_on_every_pair():
+    """breakpoints computes D_max only where two points are further apart than 3σ_r (every
+    D_max is at least that in a sorted scan): the same breaks as ``gap > D_max`` on every pair,
+    on sorted scans with walls, gaps and objects, and on an unsorted one (the full test)."""
+    from nao_teach.perception.scan import (
+        Scan,
+        breakpoint_threshold,
+        breakpoints,
+        scan_from_ranges,
+    )
+
+    rng = np.random.default_rng(7)
+    cfg = SegmentConfig()
+    n_breaks = 0
+    for trial in range(30):
+        a = np.sort(rng.uniform(-2.0, 2.0, 400))
+        r = np.where(rng.random(400) < 0.1, rng.uniform(0.3, 4.0, 400), 2.0 + 0.3 * np.sin(3 * a))
+        scan = scan_from_ranges(r, a)
+        if trial % 3 == 0:  # unsorted beams: the threshold is worked out on every pair
+            o = rng.permutation(len(scan))
+            scan = Scan(scan.points[o], scan.ranges[o], scan.angles[o])
+        dphi = np.diff(scan.angles)
+        gap = np.hypot(*np.diff(scan.points, axis=0).T)
+        step = float(np.median(dphi))
+        step = step if step > 0 else URG_STEP
+        ref = (gap > breakpoint_threshold(scan.ranges[:-1], dphi, cfg)) | (
+            dphi > cfg.max_gap_steps * step
+        )
+        got = breakpoints(scan, cfg)
+        assert np.array_equal(got, ref)
+        n_breaks += int(ref.sum())
+    assert n_breaks > 100
