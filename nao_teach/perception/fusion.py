@@ -26,11 +26,12 @@ from .kmeans import KMeans, choose_k
 from .objects import (
     LaserObject,
     ObjectConfig,
+    _center_cov,
+    _known_radius_center,
+    _known_radius_points,
     _object_from_points,
-    fit_circle_known_radius,
-    known_radius_center_cov,
+    _range_bearing_cov,
     object_from_points,
-    range_bearing_cov,
 )
 from .scan import (
     Scan,
@@ -540,16 +541,27 @@ def known_radius_measurement(
     """
     cfg = cfg or LaserSettings()
     p = np.asarray(points, dtype=float).reshape(-1, 2)
-    c, rms = fit_circle_known_radius(p, radius)
-    r = float(np.hypot(*c))
-    z = np.array([r, math.atan2(c[1], c[0])])
-    ranges = np.hypot(p[:, 0], p[:, 1])
-    s_b = np.maximum(cfg.laser_sigma[0], cfg.laser_sigma[1] * ranges)
-    cov_xy = known_radius_center_cov(p, c, s_b)
-    if not np.all(np.isfinite(cov_xy)):  # one point: the spread of a beam around the rim
-        cov_xy = np.eye(2) * (radius**2 + float(s_b.max()) ** 2)
-    R = range_bearing_cov(c, cov_xy, cfg.objects)
+    # fit_circle_known_radius and known_radius_center_cov, sharing the offsets of the points
+    # from the fitted centre and their ranges (the same numbers, computed once)
+    XY = _known_radius_points(p, radius)
+    cx, cy = _known_radius_center(p, XY, radius, 8)
+    x, y = XY
+    dx, dy = x - cx, y - cy
+    dist = np.hypot(dx, dy)
+    res = dist - radius
     n = p.shape[0]
+    rms = math.sqrt(float(res @ res) / n)
+    r = float(np.hypot(cx, cy))
+    z = np.array([r, math.atan2(cy, cx)])
+    ranges = np.hypot(x, y)
+    s_b = np.maximum(cfg.laser_sigma[0], cfg.laser_sigma[1] * ranges)
+    cov = _center_cov(x, y, dx, dy, dist, ranges, s_b**2)
+    if cov is None or not all(math.isfinite(v) for v in cov):
+        # one point: the spread of a beam around the rim
+        v = radius**2 + float(s_b.max()) ** 2
+        cov = (v, 0.0, v)
+    c00, c01, c11 = cov
+    R = _range_bearing_cov(cx, cy, c00, c01, c01, c11, cfg.objects)
     if cfg.shape_residual_in_r and n > 2:
         excess2 = max(0.0, rms**2 - float((s_b @ s_b) / n) * (n - 2) / n)
         R[0, 0] += 4.0 * excess2
@@ -566,6 +578,8 @@ def _scan_of_points(P: Array) -> Scan:
     """Points in R (N, 2), in any order → a :class:`Scan` sorted by bearing."""
     ranges = np.hypot(P[:, 0], P[:, 1])
     angles = np.arctan2(P[:, 1], P[:, 0])
+    if P.shape[0] < 2 or (angles[1:] - angles[:-1]).min() >= 0.0:
+        return Scan(P, ranges, angles)  # a laser's points come in order: the sort is the same
     order = np.argsort(angles, kind="stable")
     return Scan(P[order], ranges[order], angles[order])
 

@@ -173,10 +173,26 @@ def fit_circle_known_radius(
     center (2,) [m], rms residual [m].
     """
     p = np.asarray(points, dtype=float)
+    XY = _known_radius_points(p, radius)
+    cx, cy = _known_radius_center(p, XY, radius, iterations)
+    res = np.hypot(XY[0] - cx, XY[1] - cy) - radius
+    return np.array([cx, cy]), math.sqrt(float(res @ res) / p.shape[0])
+
+
+def _known_radius_points(p: Array, radius: float) -> Array:
+    """The checks of :func:`fit_circle_known_radius`; returns the points as rows (2, n)."""
     if p.ndim != 2 or p.shape[0] < 1:
         raise ValueError(f"fit_circle_known_radius: need (n, 2) points, got {p.shape}")
     if not radius > 0:
         raise ValueError(f"fit_circle_known_radius: radius must be > 0, got {radius}")
+    return np.ascontiguousarray(p.T)
+
+
+def _known_radius_center(
+    p: Array, XY: Array, radius: float, iterations: int
+) -> tuple[float, float]:
+    """Gauss–Newton of :func:`fit_circle_known_radius` on checked points ``p`` (n, 2), also
+    given as rows ``XY`` (2, n): the centre ``(cx, cy)`` [m]."""
     n = p.shape[0]
     m = p.sum(axis=0) / n  # .mean's value without its call overhead
     c = m + radius * m / max(np.hypot(*m), 1e-9)
@@ -185,12 +201,13 @@ def fit_circle_known_radius(
     # numpy's det/solve cost more in call overhead than the arithmetic of a few beams. The
     # iteration works on one (3, n) block [Jx; Jy; res] so that one product gives JᵀJ and
     # Jᵀres together (per-call overhead, not arithmetic, is the cost at a few beams).
-    XY = np.ascontiguousarray(p.T)  # (2, n)
     JR = np.empty((3, n))
     D = np.empty((2, n))
+    C = np.empty((2, 1))  # the centre as a column (set in place: no array built per round)
     dist = JR[2]
     for _ in range(iterations if n >= 2 else 0):
-        np.subtract(XY, [[cx], [cy]], out=D)
+        C[0, 0], C[1, 0] = cx, cy
+        np.subtract(XY, C, out=D)
         np.hypot(D[0], D[1], out=dist)
         np.maximum(dist, 1e-12, out=dist)
         np.divide(D, dist, out=JR[:2])  # −J: the sign cancels in JᵀJ and in s
@@ -203,8 +220,7 @@ def fit_circle_known_radius(
         cx, cy = cx + sx, cy + sy
         if sx * sx + sy * sy < 1e-16:
             break
-    res = np.hypot(p[:, 0] - cx, p[:, 1] - cy) - radius
-    return np.array([cx, cy]), math.sqrt(float(res @ res) / n)
+    return cx, cy
 
 
 def known_radius_center_cov(points: ArrayLike, center: ArrayLike, sigma_r: ArrayLike) -> Array:
@@ -235,19 +251,30 @@ def known_radius_center_cov(points: ArrayLike, center: ArrayLike, sigma_r: Array
     cx, cy = (float(v) for v in np.asarray(center, dtype=float))
     x, y = p[:, 0], p[:, 1]
     dx, dy = x - cx, y - cy
-    dist = np.hypot(dx, dy)
-    rng = np.hypot(x, y)
+    s2 = np.broadcast_to(np.asarray(sigma_r, dtype=float) ** 2, (p.shape[0],))
+    cov = _center_cov(x, y, dx, dy, np.hypot(dx, dy), np.hypot(x, y), s2)
+    if cov is None:
+        return np.diag([np.inf, np.inf])
+    c00, c01, c11 = cov
+    return np.array([[c00, c01], [c01, c11]])
+
+
+def _center_cov(
+    x: Array, y: Array, dx: Array, dy: Array, dist: Array, rng: Array, s2: Array
+) -> tuple[float, float, float] | None:
+    """:func:`known_radius_center_cov` as its entries ``(c00, c01, c11)`` [m²], from the points
+    ``x, y`` (n,), their offsets ``dx, dy`` from the centre and ``dist`` to it, their ranges
+    ``rng`` and the beams' variances ``s2`` (n,); None when the centre is not fixed."""
     ok = (dist > 1e-12) & (rng > 1e-12)
     if not ok.all():
-        x, y, dx, dy, dist, rng = x[ok], y[ok], dx[ok], dy[ok], dist[ok], rng[ok]
+        x, y, dx, dy, dist, rng, s2 = x[ok], y[ok], dx[ok], dy[ok], dist[ok], rng[ok], s2[ok]
     nx, ny = dx / dist, dy / dist
     cos_i = (nx * x + ny * y) / rng
-    s2 = np.broadcast_to(np.asarray(sigma_r, dtype=float) ** 2, (p.shape[0],))[ok]
     # A = Σ n nᵀ and W = Σ w n nᵀ as their three distinct entries (2 × 2 in closed form)
     a, b, d = float(nx @ nx), float(nx @ ny), float(ny @ ny)
     det = a * d - b * b
     if nx.shape[0] < 2 or det < 1e-12:
-        return np.diag([np.inf, np.inf])
+        return None
     w = s2 * cos_i**2
     wa, wb, wd = float((w * nx) @ nx), float((w * nx) @ ny), float((w * ny) @ ny)
     # A⁻¹ = [[d, −b], [−b, a]] / det;  cov = A⁻¹ W A⁻¹ (symmetric by construction)
@@ -257,7 +284,7 @@ def known_radius_center_cov(points: ArrayLike, center: ArrayLike, sigma_r: Array
     c00 = ua * ia + ub * ib
     c01 = 0.5 * ((ua * ib + ub * idd) + (va * ia + vb * ib))
     c11 = va * ib + vb * idd
-    return np.array([[c00, c01], [c01, c11]])
+    return c00, c01, c11
 
 
 def range_bearing_cov(center: ArrayLike, cov_xy: ArrayLike, cfg: ObjectConfig) -> Array:

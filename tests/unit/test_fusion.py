@@ -330,3 +330,41 @@ def test_scan_objects_with_its_segments_given_is_the_same():
             for u, v in zip(a, b, strict=True):
                 assert np.array_equal(u.points, v.points) and np.array_equal(u.cov, v.cov)
                 assert u.bearing == v.bearing and u.width == v.width
+
+
+def test_known_radius_measurement_is_its_textbook_parts():
+    """known_radius_measurement shares the fit's offsets and ranges with the covariance: the
+    same z and R, bit for bit, as fit_circle_known_radius → known_radius_center_cov →
+    range_bearing_cov (plus the shape term), on noisy arcs, a box corner and one point."""
+    from nao_teach.perception.fusion import LaserSettings, known_radius_measurement
+    from nao_teach.perception.objects import (
+        fit_circle_known_radius,
+        known_radius_center_cov,
+        range_bearing_cov,
+    )
+
+    rng = np.random.default_rng(11)
+    cfg = LaserSettings()
+    cases = []
+    for _ in range(40):
+        c = rng.uniform(0.5, 3.0) * np.array([1.0, rng.uniform(-1.0, 1.0)])
+        t = np.pi + math.atan2(c[1], c[0]) + np.linspace(-1.2, 1.2, int(rng.integers(3, 40)))
+        cases.append(c + 0.06 * np.c_[np.cos(t), np.sin(t)] + rng.normal(0, 0.003, (len(t), 2)))
+    cases += [np.array([[1.0, 0.0], [1.0, 0.1], [1.1, 0.1]]), np.array([[1.2, 0.3]])]
+    for p in cases:
+        z, R = known_radius_measurement(p, 0.06, cfg)
+        c, rms = fit_circle_known_radius(p, 0.06)
+        ranges = np.hypot(p[:, 0], p[:, 1])
+        s_b = np.maximum(cfg.laser_sigma[0], cfg.laser_sigma[1] * ranges)
+        cov = known_radius_center_cov(p, c, s_b)
+        if not np.all(np.isfinite(cov)):
+            cov = np.eye(2) * (0.06**2 + float(s_b.max()) ** 2)
+        ref = range_bearing_cov(c, cov, cfg.objects)
+        n = len(p)
+        if n > 2:
+            e2 = max(0.0, rms**2 - float((s_b @ s_b) / n) * (n - 2) / n)
+            r = float(np.hypot(*c))
+            ref[0, 0] += 4.0 * e2
+            ref[1, 1] += 4.0 * e2 / max(r, 1e-3) ** 2
+        assert np.array_equal(z, [np.hypot(*c), math.atan2(c[1], c[0])])
+        assert np.array_equal(R, ref)
