@@ -415,7 +415,8 @@ def _segments_are_the_clusters(
     """
     if means.shape[0] == 1:
         return True
-    d2 = np.square(pts[:, None, :] - means[None]).sum(axis=2)  # (N, k)
+    d = np.square(pts[:, None, :] - means[None])
+    d2 = d[..., 0] + d[..., 1]  # (N, k): the sum over x, y (a 2-term sum is one addition)
     rows = np.arange(pts.shape[0])
     own = d2[rows, seg_of].copy()
     d2[rows, seg_of] = np.inf

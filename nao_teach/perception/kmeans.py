@@ -625,20 +625,28 @@ def silhouette_score(X: ArrayLike, labels: ArrayLike, D: Array | None = None) ->
     lab = np.asarray(labels)
     if D is None:
         D = np.sqrt(squared_distances(X, X))
-    ks, lab = np.unique(lab, return_inverse=True)
-    k = ks.shape[0]
+    if lab.dtype.kind in "iu" and lab.ndim == 1 and lab.size and lab.min() >= 0:
+        used = np.bincount(lab)
+    else:
+        used = np.zeros(0)
+    if used.size and used.all():
+        k = used.shape[0]  # labels 0 … k−1, all used: they are np.unique's codes already
+    else:
+        ks, lab = np.unique(lab, return_inverse=True)
+        k = ks.shape[0]
     if k < 2 or k >= X.shape[0]:
         raise ValueError(
             f"silhouette_score: needs 2 <= n_labels < n_points, got {k} and {X.shape[0]}"
         )
     onehot = np.zeros((X.shape[0], k))
-    onehot[np.arange(X.shape[0]), lab] = 1.0
+    rows = np.arange(X.shape[0])
+    onehot[rows, lab] = 1.0
     sums = D @ onehot  # (n, k) distance sums to each cluster
     counts = onehot.sum(axis=0)
     own = counts[lab]
-    a = sums[np.arange(X.shape[0]), lab] / np.maximum(own - 1, 1)
+    a = sums[rows, lab] / np.maximum(own - 1, 1)
     other = sums / counts
-    other[np.arange(X.shape[0]), lab] = np.inf
+    other[rows, lab] = np.inf
     b = other.min(axis=1)
     s = np.where(own > 1, (b - a) / np.maximum(np.maximum(a, b), 1e-300), 0.0)
     return float(s.mean())

@@ -142,7 +142,8 @@ def _kasa_centred(q: Array) -> tuple[float, float, float, float]:
     mean [m], radius [m], rms geometric residual [m]."""
     # Normal equations of min ‖[2q 1] s − ‖q‖²‖ (3 × 3, solved directly: fast on small sets).
     x, y = q[:, 0], q[:, 1]
-    z = x * x + y * y
+    qq = q * q
+    z = qq[:, 0] + qq[:, 1]  # x² + y², squared in one call
     n = float(q.shape[0])
     sxx, sxy, syy = float(x @ x), float(x @ y), float(y @ y)
     # centred data: Σx = Σy = 0, so the system splits into a 2 × 2 for the centre and c = mean z
@@ -155,7 +156,9 @@ def _kasa_centred(q: Array) -> tuple[float, float, float, float]:
     if not math.isfinite(r2) or r2 <= 0:
         raise ValueError("fit_circle_kasa: degenerate fit")
     rho = math.sqrt(r2)
-    e = np.sqrt((x - cx) ** 2 + (y - cy) ** 2) - rho
+    d = q - (cx, cy)
+    np.multiply(d, d, out=d)  # (x − cx)², (y − cy)² in one call each step
+    e = np.sqrt(d[:, 0] + d[:, 1]) - rho
     rms = math.sqrt(float(e @ e) / n)
     return cx, cy, rho, rms
 

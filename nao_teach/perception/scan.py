@@ -248,15 +248,19 @@ def breakpoints(scan: Scan, cfg: SegmentConfig | None = None) -> NDArray[np.bool
     step = _median(dphi) if n > 2 else float(dphi[0])
     step = step if step > 0 else URG_STEP
     d = p[1:] - p[:-1]
-    gap = np.hypot(d[:, 0], d[:, 1])
     out = dphi > cfg.max_gap_steps * step
     floor = 3.0 * cfg.sigma_r
     if dphi.min() >= 0.0:
         # Beams in order of angle: every Δφ >= 0, so D_max >= 3σ_r and only the pairs further
-        # apart than that can break; their D_max are the same numbers, computed on fewer pairs.
-        i = np.flatnonzero(gap > floor)
-        out[i] |= gap[i] > breakpoint_threshold(scan.ranges[i], dphi[i], cfg)
+        # apart than that can break; their gaps and D_max are the same numbers, computed on
+        # fewer pairs (found by the squared gap, with a margin far above its rounding).
+        d *= d
+        i = np.flatnonzero(d[:, 0] + d[:, 1] > (0.999 * floor) ** 2)
+        di = p[i + 1] - p[i]
+        gap = np.hypot(di[:, 0], di[:, 1])
+        out[i] |= gap > breakpoint_threshold(scan.ranges[i], dphi[i], cfg)
         return out
+    gap = np.hypot(d[:, 0], d[:, 1])
     return (gap > breakpoint_threshold(scan.ranges[:-1], dphi, cfg)) | out
 
 

@@ -204,6 +204,21 @@ def test_silhouette_matches_sklearn():
     assert silhouette_score(X, labels) == pytest.approx(metrics.silhouette_score(X, labels))
 
 
+def test_silhouette_of_any_label_values_is_that_of_their_codes():
+    """Labels 0 … k−1, all used, are taken as they are; any other values (gaps, negative,
+    strings) through np.unique: the same score, bit for bit, for the same partition."""
+    rng = np.random.default_rng(4)
+    X = laser_like(rng, [(1.0, 0.3), (0.8, -0.4), (1.3, 0.0)])
+    labels = KMeans(3, random_state=0).fit_predict(X)
+    s = silhouette_score(X, labels)
+    assert silhouette_score(X, 3 * labels + 7) == s
+    assert silhouette_score(X, labels - 1) == s
+    assert silhouette_score(X, np.array(["a", "b", "c"])[labels]) == s
+    two = np.where(labels == 2, 1, labels)  # codes 0, 1: a different partition
+    assert silhouette_score(X, two) == silhouette_score(X, 5 * two)
+    assert silhouette_score(X, two) != s
+
+
 @pytest.mark.parametrize("n_objects", [1, 2, 3, 4, 5])
 def test_choose_k_finds_number_of_objects(n_objects):
     rng = np.random.default_rng(n_objects)
