@@ -326,11 +326,16 @@ def _scan_objects(
     bounds: list[tuple[int, int]],
     ends: list[list[float]],
     exact_angles: bool = False,
+    window: tuple[float, float] | None = None,
 ) -> tuple[list[LaserObject], list[tuple[float, float]]]:
     """:func:`scan_objects` of the segments ``scan[a:b]`` of ``bounds`` (their
     :func:`~nao_teach.perception.scan._segment_ends` given), with each object's least and
     largest point bearing [rad] when ``exact_angles``: the scan's angles are then ``arctan2``
     of its points (:func:`_scan_of_points`), so they are read, not computed again.
+
+    ``window = (lo, hi)`` (with ``exact_angles``): only the objects whose points' bearings
+    all lie strictly between ``lo`` and ``hi`` [rad] are made and returned (the others are
+    dropped by the caller: their centres and covariances are not worked out).
     """
     extents = _extents(ends, [b - a for a, b in bounds])
     keep = [i for i, e in enumerate(extents) if e <= cfg.max_object_size]
@@ -394,10 +399,12 @@ def _scan_objects(
             spans = [(float(g[0]), float(g[-1])) for g in (ang[m] for m in sel)]
     if not exact_angles:
         spans = [None] * len(groups)
-    objs = [
-        _object_from_points(g, None, cfg.objects, mu, sp)
-        for g, mu, sp in zip(groups, means or [None] * len(groups), spans, strict=True)
-    ]
+    made = zip(groups, means or [None] * len(groups), spans, strict=True)
+    if window is not None:
+        lo, hi = window
+        made = [(g, mu, sp) for g, mu, sp in made if sp[0] > lo and sp[1] < hi]
+        spans = [sp for _, _, sp in made]
+    objs = [_object_from_points(g, None, cfg.objects, mu, sp) for g, mu, sp in made]
     order = sorted(range(len(objs)), key=lambda i: objs[i].bearing)
     return [objs[i] for i in order], [spans[i] for i in order] if exact_angles else []
 
@@ -648,11 +655,10 @@ def perceive_points(
     ends = _segment_ends(scan.points, bounds)
     walls = _wall_directions(scan.points, bounds, ends)
     cam = [d.bearing for d in dets] if dets else None
-    objs, spans = _scan_objects(scan, cam, pcfg, bounds, ends, exact_angles=True)
     lo = max(float(cfg.laser_angle[0]), -LASER_EDGE) + 3 * URG_STEP
     hi = min(float(cfg.laser_angle[1]), LASER_EDGE) - 3 * URG_STEP
     # an object cut by the edge of the opening (its points' bearings reach it) is dropped
-    candidates = [o for o, (a0, a1) in zip(objs, spans, strict=True) if a0 > lo and a1 < hi]
+    candidates = _scan_objects(scan, cam, pcfg, bounds, ends, exact_angles=True, window=(lo, hi))[0]
     meas, rest = fuse(dets, candidates, pcfg.fusion, cfg.objects)
     out: list[LandmarkMeasurement] = []
     for m in meas:  # m carries its object's bearing exactly: the first such candidate

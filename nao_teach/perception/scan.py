@@ -373,10 +373,17 @@ def _wall_directions(
     return np.array(out).reshape(-1, 2)
 
 
+def _sum_rows(p: Array) -> Array:
+    """``p.sum(axis=0)`` of (n, d) points: the same numbers (both add the rows one after the
+    other, tested), by einsum's loop from 128 rows on (a few times faster there, slower below).
+    """
+    return np.einsum("ij->j", p) if p.shape[0] >= 128 else p.sum(axis=0)
+
+
 def _straight_wall(pts: Array, length: float) -> tuple[float, float] | None:
     """``(angle mod π, length)`` of a long enough segment's points (n, 2) [m] when they are
     straight (:func:`wall_directions`), else None."""
-    c = pts - pts.sum(axis=0) / len(pts)  # .mean's value, without its call overhead
+    c = pts - _sum_rows(pts) / len(pts)  # .mean's value, without its call overhead
     (a, b), (_, d) = (c.T @ c / len(c)).tolist()
     # the 2 × 2 scatter's eigen-decomposition in closed form: the smaller eigenvalue (the
     # variance across the principal line) and the principal direction ½ atan2(2b, a − d)

@@ -194,3 +194,16 @@ def test_breakpoints_equal_the_threshold_on_every_pair():
         assert np.array_equal(got, ref)
         n_breaks += int(ref.sum())
     assert n_breaks > 100
+
+
+def test_sum_rows_is_sum_over_axis_0():
+    """_sum_rows (einsum's loop from 128 rows) gives p.sum(axis=0) bit for bit: both add the
+    rows in order; checked on laser-like points and on centred ones, 1 to 700 rows."""
+    from nao_teach.perception.scan import _sum_rows
+
+    rng = np.random.default_rng(5)
+    for n in [*range(1, 140), *rng.integers(140, 700, 40).tolist()]:
+        a = np.sort(rng.uniform(-2.0, 2.0, n))
+        p = rng.uniform(0.3, 4.0, n)[:, None] * np.c_[np.cos(a), np.sin(a)]
+        for q in (p, p - p.mean(axis=0)):
+            assert np.array_equal(_sum_rows(q), q.sum(axis=0))
