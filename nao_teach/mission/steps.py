@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-
-import numpy as np
 
 from nao_teach.control.avoidance import avoid
 from nao_teach.estimation import ekf_slam
@@ -20,7 +19,7 @@ def detections(marks) -> list[Detection]:
     out = []
     for m in marks:
         rng = getattr(m, "range", None)
-        rng = float(rng) if rng is not None and np.isfinite(rng) and rng > 0 else None
+        rng = float(rng) if rng is not None and math.isfinite(rng) and rng > 0 else None
         out.append(Detection(int(m.id), float(m.bearing), float(getattr(m, "size_x", 0.0)), rng))
     return out
 

@@ -10,6 +10,7 @@ detections → (landmark measurements, obstacles). Pure numpy + scipy.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -601,6 +602,14 @@ def _nearest_in_bearing(objs: Sequence[LaserObject], bearing: float) -> LaserObj
     return min(objs, key=lambda o: abs(wrap_angle_scalar(o.bearing - b)))
 
 
+@functools.lru_cache(maxsize=16)
+def _perception_config(cfg: LaserSettings) -> PerceptionConfig:
+    """The :class:`PerceptionConfig` of :func:`perceive_points` for ``cfg`` (frozen: made once
+    per settings, not every period). No landmark radii for :func:`fuse`:
+    :func:`known_radius_measurement` fits each match once."""
+    return PerceptionConfig(max_object_size=cfg.max_object_size, objects=cfg.objects)
+
+
 def _camera_only(detections: Sequence[Detection], cfg: LaserSettings) -> list[LandmarkMeasurement]:
     """No laser: a measurement per detection that knows its range (from the mark's size)."""
     out = []
@@ -649,8 +658,10 @@ def perceive_points(
     if not len(P):
         return ScanPerception(_camera_only(dets, cfg), np.zeros((0, 2)), np.zeros(0), P)
     scan = _scan_of_points(P)
-    # no landmark radii for fuse: known_radius_measurement fits each match once
-    pcfg = PerceptionConfig(max_object_size=cfg.max_object_size, objects=cfg.objects)
+    try:
+        pcfg = _perception_config(cfg)
+    except TypeError:  # settings holding a list somewhere: not hashable, not cached
+        pcfg = _perception_config.__wrapped__(cfg)
     bounds = _segment_bounds(scan, pcfg.segment)
     ends = _segment_ends(scan.points, bounds)
     walls = _wall_directions(scan.points, bounds, ends)

@@ -245,12 +245,16 @@ def breakpoints(scan: Scan, cfg: SegmentConfig | None = None) -> NDArray[np.bool
         return np.zeros(0, dtype=bool)
     a, p = scan.angles, scan.points
     dphi = a[1:] - a[:-1]  # np.diff's numbers, without its call overhead (every scan)
-    step = _median(dphi) if n > 2 else float(dphi[0])
-    step = step if step > 0 else URG_STEP
+    least = float(dphi.min())
+    out = dphi > cfg.max_gap_steps * least if n > 2 and least > 0.0 else None
+    if out is None or out.any():
+        step = _median(dphi) if n > 2 else float(dphi[0])
+        step = step if step > 0 else URG_STEP
+        out = dphi > cfg.max_gap_steps * step
+    # else: no Δφ exceeds max_gap_steps × the least, so none exceeds it × the median either
     d = p[1:] - p[:-1]
-    out = dphi > cfg.max_gap_steps * step
     floor = 3.0 * cfg.sigma_r
-    if dphi.min() >= 0.0:
+    if least >= 0.0:
         # Beams in order of angle: every Δφ >= 0, so D_max >= 3σ_r and only the pairs further
         # apart than that can break; their gaps and D_max are the same numbers, computed on
         # fewer pairs (found by the squared gap, with a margin far above its rounding).

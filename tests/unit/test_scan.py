@@ -165,7 +165,7 @@ def test_median_is_numpys_bit_for_bit():
 def test_breakpoints_equal_the_threshold_on_every_pair():
     """breakpoints computes D_max only where two points are further apart than 3σ_r (every
     D_max is at least that in a sorted scan): the same breaks as ``gap > D_max`` on every pair,
-    on sorted scans with walls, gaps and objects, and on an unsorted one (the full test)."""
+    on sorted scans with walls, gaps and objects, even beams, and unsorted ones (the full test)."""
     from nao_teach.perception.scan import (
         Scan,
         breakpoint_threshold,
@@ -178,6 +178,8 @@ def test_breakpoints_equal_the_threshold_on_every_pair():
     n_breaks = 0
     for trial in range(30):
         a = np.sort(rng.uniform(-2.0, 2.0, 400))
+        if trial % 3 == 1:  # the URG's even beams (no gap: the median is never needed)
+            a = ANGLES[:400]
         r = np.where(rng.random(400) < 0.1, rng.uniform(0.3, 4.0, 400), 2.0 + 0.3 * np.sin(3 * a))
         scan = scan_from_ranges(r, a)
         if trial % 3 == 0:  # unsorted beams: the threshold is worked out on every pair
