@@ -22,6 +22,8 @@ rest ``np.einsum(..., optimize=False)``, numpy's C einsum behind one Python call
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -131,20 +133,21 @@ def _kmeans_plus_plus(
     residue (~1e-7 ‖x‖²) where D² is 0, and a point on a chosen mean must keep weight 0.
     """
     n = X.shape[0]
-    L = int(n_trials) if n_trials is not None else 2 + int(np.log(k))
+    L = int(n_trials) if n_trials is not None else 2 + int(math.log(k))
     x2 = XaM[:, -1]
     dt = XaT.dtype
     rows = np.arange(B)
     rowsL = rows * L
     hi = np.repeat(rows * n + (n - 1), L)  # restart b's points are b*n … b*n + n − 1 (flat)
-    XaMB = np.tile(XaM, (B, 1))  # (B*n, d+1): candidates gathered by their flat index
     picks = np.empty((k, B), dtype=np.intp)  # flat indices b*n + j
-    picks[0] = rng.integers(0, n, size=B) + rows * n
+    first = rng.integers(0, n, size=B)
+    picks[0] = first + rows * n
     # Dm = D² − ‖x‖² (B, n): squared distance to the nearest chosen mean, in the expanded form the
     # matrix product gives; D2 (clipped at 0 against rounding) is what gets sampled.
-    Dm = XaMB[picks[0]] @ XaT
+    Dm = XaM[first] @ XaT
     Dm3 = Dm[:, None, :]
-    x2B = np.broadcast_to(x2 - x2.dtype.type(tau), (B, n)).copy()  # same-shape adds: ~2× faster
+    x2B = np.empty((B, n), dtype=x2.dtype)
+    x2B[...] = x2 - x2.dtype.type(tau)  # (B, n): same-shape adds are ~2× faster
     D2 = np.add(Dm, x2B)
     np.maximum(D2, 0.0, out=D2)
     cum = np.empty(B * n + 1, dtype=dt)  # [0, cumulative sums of all restarts' D2 rows]
@@ -160,7 +163,7 @@ def _kmeans_plus_plus(
     u32 = np.empty((B, L), dtype=dt)
     for c in range(1, k):
         # One cumulative sum over all restarts' rows; restart b draws in its own stretch.
-        np.cumsum(D2, out=cum1)
+        D2.cumsum(out=cum1)
         np.subtract(ends, starts, out=width)
         if not np.minimum.reduce(width) > 0.0:
             raise ValueError(f"KMeans: n_clusters={k} is more than the {c} distinct points in X")
@@ -170,12 +173,13 @@ def _kmeans_plus_plus(
         # bound only guards against rounding past restart b's end.
         cand = np.searchsorted(cum1, u.ravel(), side="right")
         np.minimum(cand, hi, out=cand)
-        np.matmul(XaMB[cand], XaT, out=dc)  # (B*L, n) candidates' d² − ‖x‖²
+        # a flat index b*n + j is point j of restart b's stretch (j = index mod n)
+        np.matmul(XaM[cand % n], XaT, out=dc)  # (B*L, n) candidates' d² − ‖x‖²
         if L > 1:
             np.minimum(dc3, Dm3, out=dc3)
             best = np.add.reduce(dc3, axis=2, out=pot).argmin(axis=1)  # least Σ min(D², d²)
             best += rowsL
-            np.take(dc, best, axis=0, out=Dm)
+            dc.take(best, axis=0, out=Dm)
             picks[c] = cand[best]
         else:
             np.minimum(Dm, dc, out=Dm)
