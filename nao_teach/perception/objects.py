@@ -197,9 +197,10 @@ def _known_radius_center(
     """Gauss–Newton of :func:`fit_circle_known_radius` on checked points ``p`` (n, 2), also
     given as rows ``XY`` (2, n): the centre ``(cx, cy)`` [m]."""
     n = p.shape[0]
-    m = p.sum(axis=0) / n  # .mean's value without its call overhead
-    c = m + radius * m / max(np.hypot(*m), 1e-9)
-    cx, cy = float(c[0]), float(c[1])
+    mx, my = (p.sum(axis=0) / n).tolist()  # .mean's value without its call overhead
+    # the centroid pushed radius away from the robot: m + radius m / max(‖m‖, 1e-9), in floats
+    h = max(float(np.hypot(mx, my)), 1e-9)
+    cx, cy = mx + radius * mx / h, my + radius * my / h
     # The 2 × 2 normal equations JᵀJ s = −Jᵀres in closed form (J rows: −(p_i − c)/‖p_i − c‖):
     # numpy's det/solve cost more in call overhead than the arithmetic of a few beams. The
     # iteration works on one (3, n) block [Jx; Jy; res] so that one product gives JᵀJ and
@@ -268,8 +269,8 @@ def _center_cov(
     """:func:`known_radius_center_cov` as its entries ``(c00, c01, c11)`` [m²], from the points
     ``x, y`` (n,), their offsets ``dx, dy`` from the centre and ``dist`` to it, their ranges
     ``rng`` and the beams' variances ``s2`` (n,); None when the centre is not fixed."""
-    ok = (dist > 1e-12) & (rng > 1e-12)
-    if not ok.all():
+    if dist.size and not (dist.min() > 1e-12 and rng.min() > 1e-12):
+        ok = (dist > 1e-12) & (rng > 1e-12)
         x, y, dx, dy, dist, rng, s2 = x[ok], y[ok], dx[ok], dy[ok], dist[ok], rng[ok], s2[ok]
     nx, ny = dx / dist, dy / dist
     cos_i = (nx * x + ny * y) / rng
@@ -279,7 +280,8 @@ def _center_cov(
     if nx.shape[0] < 2 or det < 1e-12:
         return None
     w = s2 * cos_i**2
-    wa, wb, wd = float((w * nx) @ nx), float((w * nx) @ ny), float((w * ny) @ ny)
+    wnx = w * nx
+    wa, wb, wd = float(wnx @ nx), float(wnx @ ny), float((w * ny) @ ny)
     # A⁻¹ = [[d, −b], [−b, a]] / det;  cov = A⁻¹ W A⁻¹ (symmetric by construction)
     ia, ib, idd = d / det, -b / det, a / det
     ua, ub = ia * wa + ib * wb, ia * wb + ib * wd  # first row of A⁻¹ W
