@@ -119,24 +119,41 @@ def compose(X_AB: ArrayLike, X_BC: ArrayLike) -> Array:
     -------
     X_AC : (3,) pose of C in A, angle wrapped.
     """
-    a = np.asarray(X_AB, dtype=float)
-    b = np.asarray(X_BC, dtype=float)
-    c, s = np.cos(a[2]), np.sin(a[2])
-    return np.array(
-        [a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], float(wrap_angle(a[2] + b[2]))]
-    )
+    ax, ay, at = _pose(X_AB)
+    bx, by, bt = _pose(X_BC)
+    return np.array(_compose(ax, ay, at, bx, by, bt))
+
+
+def _pose(X: ArrayLike) -> tuple[float, float, float]:
+    """The first three entries of a pose as floats (``np.asarray(X, dtype=float)[:3]``)."""
+    v = np.asarray(X, dtype=float).tolist()
+    return v[0], v[1], v[2]
+
+
+def _compose(
+    ax: float, ay: float, at: float, bx: float, by: float, bt: float
+) -> tuple[float, float, float]:
+    """:func:`compose` of two poses given as floats. Python floats and ``math`` give numpy's
+    numbers here (IEEE arithmetic; libm's cos and sin, tested) without its per-call cost on
+    three numbers."""
+    c, s = math.cos(at), math.sin(at)
+    return ax + c * bx - s * by, ay + s * bx + c * by, wrap_angle_scalar(at + bt)
+
+
+def _inverse(ax: float, ay: float, at: float) -> tuple[float, float, float]:
+    """:func:`inverse` of a pose given as floats."""
+    c, s = math.cos(at), math.sin(at)
+    return -c * ax - s * ay, s * ax - c * ay, wrap_angle_scalar(-at)
 
 
 def inverse(X_AB: ArrayLike) -> Array:
     """Inverse pose ``X_BA`` of ``X_AB`` (3,)."""
-    a = np.asarray(X_AB, dtype=float)
-    c, s = np.cos(a[2]), np.sin(a[2])
-    return np.array([-c * a[0] - s * a[1], s * a[0] - c * a[1], float(wrap_angle(-a[2]))])
+    return np.array(_inverse(*_pose(X_AB)))
 
 
 def between(X_WA: ArrayLike, X_WB: ArrayLike) -> Array:
     """Relative pose ``X_AB = X_WA⁻¹ ⊕ X_WB`` (3,), e.g. the odometry increment between poses."""
-    return compose(inverse(X_WA), X_WB)
+    return np.array(_compose(*_inverse(*_pose(X_WA)), *_pose(X_WB)))
 
 
 def transform_points(X_AB: ArrayLike, p_B: ArrayLike) -> Array:

@@ -170,3 +170,35 @@ def test_ray_fan_matches_ray_cast_on_a_laser_fan_with_awkward_primitives():
     rf, hf = fan.cast(6.0, None, None)
     assert np.all(np.isinf(rf)) and np.all(hf == -1)
     assert not fan.dx.flags.writeable
+
+
+def test_pose_algebra_in_floats_is_numpys():
+    """compose, inverse and between work in Python floats and math: the numbers of the numpy
+    formulas (np.cos/np.sin on the angle, wrap_angle), bit for bit, on random poses, angles
+    near ±π and large ones."""
+    rng = np.random.default_rng(8)
+
+    def np_compose(a, b):
+        c, s = np.cos(a[2]), np.sin(a[2])
+        return np.array(
+            [
+                a[0] + c * b[0] - s * b[1],
+                a[1] + s * b[0] + c * b[1],
+                float(G.wrap_angle(a[2] + b[2])),
+            ]
+        )
+
+    def np_inverse(a):
+        c, s = np.cos(a[2]), np.sin(a[2])
+        return np.array([-c * a[0] - s * a[1], s * a[0] - c * a[1], float(G.wrap_angle(-a[2]))])
+
+    edge = [np.pi, -np.pi, np.nextafter(np.pi, 0), np.nextafter(-np.pi, -4), 0.0, 50.0]
+    for i in range(3000):
+        a = rng.normal(0, 3, 3)
+        b = rng.normal(0, 0.5, 3)
+        if i < len(edge) ** 2:
+            a[2], b[2] = edge[i % len(edge)], edge[i // len(edge)]
+        assert np.array_equal(G.compose(a, b), np_compose(a, b))
+        assert np.array_equal(G.inverse(a), np_inverse(a))
+        assert np.array_equal(G.between(a, b), np_compose(np_inverse(a), b))
+    assert G.compose([1, 2, 0], (0, 0, 1)).dtype == float  # any sequence of numbers
