@@ -173,32 +173,22 @@ def test_ray_fan_matches_ray_cast_on_a_laser_fan_with_awkward_primitives():
 
 
 def test_pose_algebra_in_floats_is_numpys():
-    """compose, inverse and between work in Python floats and math: the numbers of the numpy
-    formulas (np.cos/np.sin on the angle, wrap_angle), bit for bit, on random poses, angles
-    near ±π and large ones."""
+    """compose, inverse and between work in Python floats and math: the numbers of numpy's
+    element-wise formulas (np.cos/np.sin of the angles, wrap_angle), bit for bit, on random
+    poses, angles at and near ±π and large ones."""
     rng = np.random.default_rng(8)
-
-    def np_compose(a, b):
-        c, s = np.cos(a[2]), np.sin(a[2])
-        return np.array(
-            [
-                a[0] + c * b[0] - s * b[1],
-                a[1] + s * b[0] + c * b[1],
-                float(G.wrap_angle(a[2] + b[2])),
-            ]
-        )
-
-    def np_inverse(a):
-        c, s = np.cos(a[2]), np.sin(a[2])
-        return np.array([-c * a[0] - s * a[1], s * a[0] - c * a[1], float(G.wrap_angle(-a[2]))])
-
+    A, B = rng.normal(0, 3, (3000, 3)), rng.normal(0, 0.5, (3000, 3))
     edge = [np.pi, -np.pi, np.nextafter(np.pi, 0), np.nextafter(-np.pi, -4), 0.0, 50.0]
-    for i in range(3000):
-        a = rng.normal(0, 3, 3)
-        b = rng.normal(0, 0.5, 3)
-        if i < len(edge) ** 2:
-            a[2], b[2] = edge[i % len(edge)], edge[i // len(edge)]
-        assert np.array_equal(G.compose(a, b), np_compose(a, b))
-        assert np.array_equal(G.inverse(a), np_inverse(a))
-        assert np.array_equal(G.between(a, b), np_compose(np_inverse(a), b))
+    A[:36, 2], B[:36, 2] = np.repeat(edge, 6), np.tile(edge, 6)
+    ca, sa = np.cos(A[:, 2]), np.sin(A[:, 2])
+    AB = np.c_[A[:, 0] + ca * B[:, 0] - sa * B[:, 1], A[:, 1] + sa * B[:, 0] + ca * B[:, 1]]
+    AB = np.c_[AB, G.wrap_angle(A[:, 2] + B[:, 2])]
+    Ai = np.c_[-ca * A[:, 0] - sa * A[:, 1], sa * A[:, 0] - ca * A[:, 1], G.wrap_angle(-A[:, 2])]
+    ci, si = np.cos(Ai[:, 2]), np.sin(Ai[:, 2])
+    AiB = np.c_[Ai[:, 0] + ci * B[:, 0] - si * B[:, 1], Ai[:, 1] + si * B[:, 0] + ci * B[:, 1]]
+    AiB = np.c_[AiB, G.wrap_angle(Ai[:, 2] + B[:, 2])]
+    for a, b, ab, ai, aib in zip(A, B, AB, Ai, AiB, strict=True):
+        assert np.array_equal(G.compose(a, b), ab)
+        assert np.array_equal(G.inverse(a), ai)
+        assert np.array_equal(G.between(a, b), aib)
     assert G.compose([1, 2, 0], (0, 0, 1)).dtype == float  # any sequence of numbers
