@@ -527,6 +527,18 @@ class Polyline:
         self.length = float(np.sum(self.seg_len))
         self._len2 = self.seg_len**2
         self._psi = np.arctan2(self.d[:, 1], self.d[:, 0])
+        #: per kept segment, as floats for :meth:`project`: a, d, |d|², s0, |d|, s0 + |d|
+        self._rows = list(
+            zip(
+                *self.a.T.tolist(),
+                *self.d.T.tolist(),
+                self._len2.tolist(),
+                self.s0.tolist(),
+                self.seg_len.tolist(),
+                (self.s0 + self.seg_len).tolist(),
+                strict=True,
+            )
+        )
 
     @property
     def end(self) -> Array:
@@ -563,15 +575,21 @@ class Polyline:
         foot : the projected point (2,) [m]
         distance : ``‖p − foot‖`` [m]
         """
-        q = np.asarray(p, dtype=float)[:2]
-        t = np.clip(np.einsum("ij,ij->i", q - self.a, self.d) / self._len2, 0.0, 1.0)
-        s_proj = self.s0 + t * self.seg_len
-        s_proj = np.maximum(s_proj, np.minimum(s_min, self.s0 + self.seg_len))
-        t = (s_proj - self.s0) / self.seg_len
-        foot = self.a + t[:, None] * self.d
-        dist = np.hypot(*(q - foot).T)
-        j = int(np.argmin(dist))
-        return float(s_proj[j]), j, float(t[j]), foot[j], float(dist[j])
+        qx, qy = np.asarray(p, dtype=float)[:2].tolist()
+        s_min = float(s_min)
+        # Segment by segment in floats (a path has a few): t = clip((q − a)·d / |d|², 0, 1),
+        # s = max(s0 + t |d|, min(s_min, s0 + |d|)), t = (s − s0) / |d|, foot = a + t d
+        out = []
+        for ax, ay, dx, dy, len2, s0, L, s1 in self._rows:
+            t = min(max(((qx - ax) * dx + (qy - ay) * dy) / len2, 0.0), 1.0)
+            s = max(s0 + t * L, min(s_min, s1))
+            t = (s - s0) / L
+            out.append((s, t, ax + t * dx, ay + t * dy))
+        s, t, fx, fy = zip(*out, strict=True)
+        # numpy's hypot (math.hypot rounds differently); the first of equal distances wins
+        dist = np.hypot(qx - np.array(fx), qy - np.array(fy))
+        j = int(dist.argmin())
+        return s[j], j, t[j], np.array([fx[j], fy[j]]), float(dist[j])
 
     def distance(self, p: ArrayLike) -> Array:
         """Distances (N,) [m] of points ``p`` (N, 2) [m] to the path (no progress rule)."""

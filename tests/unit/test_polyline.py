@@ -74,3 +74,27 @@ def test_zero_length_segments_are_dropped():
 def test_bad_paths_are_refused_with_a_clear_error(points, message):
     with pytest.raises(ValueError, match=message):
         Polyline(points)
+
+
+def test_project_in_floats_is_the_vectorised_formula():
+    """project works segment by segment in floats: the numbers of the vectorised formula
+    (einsum of (q − a)·d, clip, the s_min rule, numpy's hypot, argmin), bit for bit, on
+    random paths, queries and s_min, path corners (equal distances) included."""
+    rng = np.random.default_rng(9)
+    for _ in range(300):
+        P = np.cumsum(rng.normal(0, 1, (int(rng.integers(2, 9)), 2)), axis=0)
+        line = Polyline(P)
+        queries = [*rng.normal(0, 2, (8, 2)), *line.points]
+        for q in queries:
+            s_min = float(rng.uniform(-0.5, line.length + 0.5))
+            t = np.clip(np.einsum("ij,ij->i", q - line.a, line.d) / line._len2, 0.0, 1.0)
+            s_ref = np.maximum(
+                line.s0 + t * line.seg_len, np.minimum(s_min, line.s0 + line.seg_len)
+            )
+            t = (s_ref - line.s0) / line.seg_len
+            foot = line.a + t[:, None] * line.d
+            dist = np.hypot(*(q - foot).T)
+            j = int(np.argmin(dist))
+            s, k, tk, f, d = line.project(q, s_min)
+            assert (s, k, tk, d) == (s_ref[j], j, t[j], dist[j])
+            assert np.array_equal(f, foot[j])
