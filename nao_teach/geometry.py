@@ -66,6 +66,8 @@ def wrap_angle(a: ArrayLike) -> Array:
     >>> float(wrap_angle(np.pi))
     -3.141592653589793
     """
+    if isinstance(a, float):  # one number (np.float64 too): the same value, without 4 ufuncs
+        return np.asarray(wrap_angle_scalar(a))
     w = np.asarray(a, dtype=float) + np.pi  # a new array: ``a`` is never modified
     w %= _TWO_PI
     w -= np.pi

@@ -46,8 +46,11 @@ def test_wrap_angle_scalar_equals_array_version():
     assert np.all(w >= -np.pi) and np.all(w < np.pi)
     scalar = np.array([G.wrap_angle_scalar(float(x)) for x in a])
     assert np.array_equal(scalar, w)
-    # each element of the array version is the 0-d version of that element
-    assert np.array_equal(w[:50], [float(G.wrap_angle(x)) for x in a[:50]])
+    # each element of the array version is the 0-d version of that element (a float's path)
+    assert np.array_equal(w, [float(G.wrap_angle(x)) for x in a])
+    assert np.array_equal(w, [float(G.wrap_angle(float(x))) for x in a])
+    one = G.wrap_angle(4.0)
+    assert isinstance(one, np.ndarray) and one.shape == () and one.dtype == float
     # the angle is kept: same sine and cosine (up to the rounding of a + pi for big a)
     small = np.abs(a) < 1e3
     assert np.allclose(np.cos(w[small]), np.cos(a[small]), atol=1e-12)
