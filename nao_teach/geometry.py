@@ -349,6 +349,35 @@ def ray_cast_fan(
     return RayFan(angles, dx, dy).cast(max_range, segments, circles)
 
 
+def _arcs(points: Array, m: int, radii: Array, eps: float) -> tuple[Array, Array, Array]:
+    """The arcs ``[lo, hi]`` (q,) [rad] that the primitives of :meth:`RayFan.cast_points`
+    subtend from the origin, widened by ``eps``, and the circles' centre distances (k,) [m].
+
+    In floats (a few primitives: numpy's per-call cost would dominate; math's atan2 and asin
+    give numpy's numbers, tested). A segment passing behind, across ±π, spans hi .. lo + 2π
+    (hi may exceed π: one contiguous run in ``_ext``); from inside a circle (r >= |c|) its
+    arc is taken as a half turn: every t found there is <= 0 (|c|² − r² <= 0), so it is never
+    hit, as ray_cast has it.
+    """
+    m2 = 2 * m
+    ang = [math.atan2(y, x) for x, y in points.tolist()]
+    lo, hi = [], []
+    for ap, aq in zip(ang[:m], ang[m:m2], strict=True):
+        lo_s, hi_s = (ap, aq) if ap <= aq else (aq, ap)
+        if hi_s - lo_s > math.pi:
+            lo.append(hi_s - eps)
+            hi.append(lo_s + _TWO_PI + eps)
+        else:
+            lo.append(lo_s - eps)
+            hi.append(hi_s + eps)
+    dc = np.hypot(points[m2:, 0], points[m2:, 1])  # numpy's hypot (math's rounds otherwise)
+    for ac, r, d in zip(ang[m2:], radii.tolist(), dc.tolist(), strict=True):
+        half = math.asin(min(r / max(d, 1e-300), 1.0))
+        lo.append(ac - half - eps)
+        hi.append(ac + half + eps)
+    return np.array(lo), np.array(hi), dc
+
+
 class RayFan:
     """A fixed fan of rays from the origin, sorted by angle (a laser scan), ready to cast.
 
@@ -411,26 +440,11 @@ class RayFan:
         px, py = points[:, 0], points[:, 1]
         m2 = 2 * m
         eps = 1e-9  # rays exactly through an end point or tangent count as hits
-        lo, hi = np.empty(q), np.empty(q)
-        # No np.errstate here (it costs as much as several array operations): the operands are
+        # No np.errstate below (it costs as much as several array operations): the operands are
         # kept valid instead, and a zero divisor (degenerate) is handled apart.
-        ang = np.arctan2(py, px)
-        if m:
-            # arc [lo, hi] of each segment; hi may exceed π (one contiguous run in _ext)
-            ap, aq = ang[:m], ang[m:m2]
-            lo_s, hi_s = np.minimum(ap, aq), np.maximum(ap, aq)
-            wrap = hi_s - lo_s > np.pi  # passes behind, across ±π: hi .. lo + 2π
-            np.subtract(np.where(wrap, hi_s, lo_s), eps, out=lo[:m])
-            np.add(np.where(wrap, lo_s + 2 * np.pi, hi_s), eps, out=hi[:m])
+        lo, hi, dc = _arcs(points, m, radii, eps)
         if k:
             cx, cy = px[m2:], py[m2:]
-            dc = np.hypot(cx, cy)
-            # From inside a circle (r >= |c|) its arc is taken as a half turn: every t found
-            # there is <= 0 (|c|² − r² <= 0), so it is never hit, as ray_cast has it.
-            half = np.arcsin(np.minimum(radii / np.maximum(dc, 1e-300), 1.0))
-            ac = ang[m2:]
-            lo[m:] = ac - half - eps
-            hi[m:] = ac + half + eps
         ext = self._ext
         i0 = ext.searchsorted(lo, "left")
         cnt = ext.searchsorted(hi, "right")

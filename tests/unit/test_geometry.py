@@ -195,3 +195,26 @@ def test_pose_algebra_in_floats_is_numpys():
         assert np.array_equal(G.inverse(a), ai)
         assert np.array_equal(G.between(a, b), aib)
     assert G.compose([1, 2, 0], (0, 0, 1)).dtype == float  # any sequence of numbers
+
+
+def test_fan_arcs_in_floats_are_numpys():
+    """RayFan's primitive arcs are worked out in floats: numpy's element-wise numbers
+    (arctan2, minimum/maximum, the ±π wrap, hypot, arcsin) bit for bit, on random segments
+    and circles, some around the origin and some passing behind it."""
+    rng = np.random.default_rng(10)
+    eps = 1e-9
+    for _ in range(300):
+        m, k = int(rng.integers(0, 8)), int(rng.integers(0, 5))
+        pts = rng.normal(0, 2, (2 * m + k, 2))
+        radii = rng.uniform(0.01, 3.0, k)  # some circles hold the origin
+        lo, hi, dc = G._arcs(pts, m, radii, eps)
+        ang = np.arctan2(pts[:, 1], pts[:, 0])
+        ap, aq = ang[:m], ang[m : 2 * m]
+        lo_s, hi_s = np.minimum(ap, aq), np.maximum(ap, aq)
+        wrap = hi_s - lo_s > np.pi
+        d = np.hypot(pts[2 * m :, 0], pts[2 * m :, 1])
+        half = np.arcsin(np.minimum(radii / np.maximum(d, 1e-300), 1.0))
+        ref_lo = np.r_[np.where(wrap, hi_s, lo_s) - eps, ang[2 * m :] - half - eps]
+        ref_hi = np.r_[np.where(wrap, lo_s + 2 * np.pi, hi_s) + eps, ang[2 * m :] + half + eps]
+        assert np.array_equal(lo, ref_lo) and np.array_equal(hi, ref_hi)
+        assert np.array_equal(dc, d)
