@@ -66,6 +66,8 @@ def wrap_angle(a: ArrayLike) -> Array:
     >>> float(wrap_angle(np.pi))
     -3.141592653589793
     """
+    if isinstance(a, float):  # one number (np.float64 too): the same value, without 4 ufuncs
+        return np.asarray(wrap_angle_scalar(a))
     w = np.asarray(a, dtype=float) + np.pi  # a new array: ``a`` is never modified
     w %= _TWO_PI
     w -= np.pi
@@ -119,24 +121,41 @@ def compose(X_AB: ArrayLike, X_BC: ArrayLike) -> Array:
     -------
     X_AC : (3,) pose of C in A, angle wrapped.
     """
-    a = np.asarray(X_AB, dtype=float)
-    b = np.asarray(X_BC, dtype=float)
-    c, s = np.cos(a[2]), np.sin(a[2])
-    return np.array(
-        [a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], float(wrap_angle(a[2] + b[2]))]
-    )
+    ax, ay, at = _pose(X_AB)
+    bx, by, bt = _pose(X_BC)
+    return np.array(_compose(ax, ay, at, bx, by, bt))
+
+
+def _pose(X: ArrayLike) -> tuple[float, float, float]:
+    """The first three entries of a pose as floats (``np.asarray(X, dtype=float)[:3]``)."""
+    v = np.asarray(X, dtype=float).tolist()
+    return v[0], v[1], v[2]
+
+
+def _compose(
+    ax: float, ay: float, at: float, bx: float, by: float, bt: float
+) -> tuple[float, float, float]:
+    """:func:`compose` of two poses given as floats. Python floats and ``math`` give numpy's
+    numbers here (IEEE arithmetic; libm's cos and sin, tested) without its per-call cost on
+    three numbers."""
+    c, s = math.cos(at), math.sin(at)
+    return ax + c * bx - s * by, ay + s * bx + c * by, wrap_angle_scalar(at + bt)
+
+
+def _inverse(ax: float, ay: float, at: float) -> tuple[float, float, float]:
+    """:func:`inverse` of a pose given as floats."""
+    c, s = math.cos(at), math.sin(at)
+    return -c * ax - s * ay, s * ax - c * ay, wrap_angle_scalar(-at)
 
 
 def inverse(X_AB: ArrayLike) -> Array:
     """Inverse pose ``X_BA`` of ``X_AB`` (3,)."""
-    a = np.asarray(X_AB, dtype=float)
-    c, s = np.cos(a[2]), np.sin(a[2])
-    return np.array([-c * a[0] - s * a[1], s * a[0] - c * a[1], float(wrap_angle(-a[2]))])
+    return np.array(_inverse(*_pose(X_AB)))
 
 
 def between(X_WA: ArrayLike, X_WB: ArrayLike) -> Array:
     """Relative pose ``X_AB = X_WA⁻¹ ⊕ X_WB`` (3,), e.g. the odometry increment between poses."""
-    return compose(inverse(X_WA), X_WB)
+    return np.array(_compose(*_inverse(*_pose(X_WA)), *_pose(X_WB)))
 
 
 def transform_points(X_AB: ArrayLike, p_B: ArrayLike) -> Array:
@@ -330,6 +349,35 @@ def ray_cast_fan(
     return RayFan(angles, dx, dy).cast(max_range, segments, circles)
 
 
+def _arcs(points: Array, m: int, radii: Array, eps: float) -> tuple[Array, Array, Array]:
+    """The arcs ``[lo, hi]`` (q,) [rad] that the primitives of :meth:`RayFan.cast_points`
+    subtend from the origin, widened by ``eps``, and the circles' centre distances (k,) [m].
+
+    In floats (a few primitives: numpy's per-call cost would dominate; math's atan2 and asin
+    give numpy's numbers, tested). A segment passing behind, across ±π, spans hi .. lo + 2π
+    (hi may exceed π: one contiguous run in ``_ext``); from inside a circle (r >= |c|) its
+    arc is taken as a half turn: every t found there is <= 0 (|c|² − r² <= 0), so it is never
+    hit, as ray_cast has it.
+    """
+    m2 = 2 * m
+    ang = [math.atan2(y, x) for x, y in points.tolist()]
+    lo, hi = [], []
+    for ap, aq in zip(ang[:m], ang[m:m2], strict=True):
+        lo_s, hi_s = (ap, aq) if ap <= aq else (aq, ap)
+        if hi_s - lo_s > math.pi:
+            lo.append(hi_s - eps)
+            hi.append(lo_s + _TWO_PI + eps)
+        else:
+            lo.append(lo_s - eps)
+            hi.append(hi_s + eps)
+    dc = np.hypot(points[m2:, 0], points[m2:, 1])  # numpy's hypot (math's rounds otherwise)
+    for ac, r, d in zip(ang[m2:], radii.tolist(), dc.tolist(), strict=True):
+        half = math.asin(min(r / max(d, 1e-300), 1.0))
+        lo.append(ac - half - eps)
+        hi.append(ac + half + eps)
+    return np.array(lo), np.array(hi), dc
+
+
 class RayFan:
     """A fixed fan of rays from the origin, sorted by angle (a laser scan), ready to cast.
 
@@ -392,26 +440,11 @@ class RayFan:
         px, py = points[:, 0], points[:, 1]
         m2 = 2 * m
         eps = 1e-9  # rays exactly through an end point or tangent count as hits
-        lo, hi = np.empty(q), np.empty(q)
-        # No np.errstate here (it costs as much as several array operations): the operands are
+        # No np.errstate below (it costs as much as several array operations): the operands are
         # kept valid instead, and a zero divisor (degenerate) is handled apart.
-        ang = np.arctan2(py, px)
-        if m:
-            # arc [lo, hi] of each segment; hi may exceed π (one contiguous run in _ext)
-            ap, aq = ang[:m], ang[m:m2]
-            lo_s, hi_s = np.minimum(ap, aq), np.maximum(ap, aq)
-            wrap = hi_s - lo_s > np.pi  # passes behind, across ±π: hi .. lo + 2π
-            np.subtract(np.where(wrap, hi_s, lo_s), eps, out=lo[:m])
-            np.add(np.where(wrap, lo_s + 2 * np.pi, hi_s), eps, out=hi[:m])
+        lo, hi, dc = _arcs(points, m, radii, eps)
         if k:
             cx, cy = px[m2:], py[m2:]
-            dc = np.hypot(cx, cy)
-            # From inside a circle (r >= |c|) its arc is taken as a half turn: every t found
-            # there is <= 0 (|c|² − r² <= 0), so it is never hit, as ray_cast has it.
-            half = np.arcsin(np.minimum(radii / np.maximum(dc, 1e-300), 1.0))
-            ac = ang[m2:]
-            lo[m:] = ac - half - eps
-            hi[m:] = ac + half + eps
         ext = self._ext
         i0 = ext.searchsorted(lo, "left")
         cnt = ext.searchsorted(hi, "right")
@@ -510,6 +543,18 @@ class Polyline:
         self.length = float(np.sum(self.seg_len))
         self._len2 = self.seg_len**2
         self._psi = np.arctan2(self.d[:, 1], self.d[:, 0])
+        #: per kept segment, as floats for :meth:`project`: a, d, |d|², s0, |d|, s0 + |d|
+        self._rows = list(
+            zip(
+                *self.a.T.tolist(),
+                *self.d.T.tolist(),
+                self._len2.tolist(),
+                self.s0.tolist(),
+                self.seg_len.tolist(),
+                (self.s0 + self.seg_len).tolist(),
+                strict=True,
+            )
+        )
 
     @property
     def end(self) -> Array:
@@ -546,15 +591,21 @@ class Polyline:
         foot : the projected point (2,) [m]
         distance : ``‖p − foot‖`` [m]
         """
-        q = np.asarray(p, dtype=float)[:2]
-        t = np.clip(np.einsum("ij,ij->i", q - self.a, self.d) / self._len2, 0.0, 1.0)
-        s_proj = self.s0 + t * self.seg_len
-        s_proj = np.maximum(s_proj, np.minimum(s_min, self.s0 + self.seg_len))
-        t = (s_proj - self.s0) / self.seg_len
-        foot = self.a + t[:, None] * self.d
-        dist = np.hypot(*(q - foot).T)
-        j = int(np.argmin(dist))
-        return float(s_proj[j]), j, float(t[j]), foot[j], float(dist[j])
+        qx, qy = np.asarray(p, dtype=float)[:2].tolist()
+        s_min = float(s_min)
+        # Segment by segment in floats (a path has a few): t = clip((q − a)·d / |d|², 0, 1),
+        # s = max(s0 + t |d|, min(s_min, s0 + |d|)), t = (s − s0) / |d|, foot = a + t d
+        out = []
+        for ax, ay, dx, dy, len2, s0, L, s1 in self._rows:
+            t = min(max(((qx - ax) * dx + (qy - ay) * dy) / len2, 0.0), 1.0)
+            s = max(s0 + t * L, min(s_min, s1))
+            t = (s - s0) / L
+            out.append((s, t, ax + t * dx, ay + t * dy))
+        s, t, fx, fy = zip(*out, strict=True)
+        # numpy's hypot (math.hypot rounds differently); the first of equal distances wins
+        dist = np.hypot(qx - np.array(fx), qy - np.array(fy))
+        j = int(dist.argmin())
+        return s[j], j, t[j], np.array([fx[j], fy[j]]), float(dist[j])
 
     def distance(self, p: ArrayLike) -> Array:
         """Distances (N,) [m] of points ``p`` (N, 2) [m] to the path (no progress rule)."""

@@ -10,6 +10,7 @@ detections → (landmark measurements, obstacles). Pure numpy + scipy.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -20,27 +21,29 @@ from scipy.optimize import linear_sum_assignment
 
 from ..checks import is_finite_real
 from ..estimation.ekf_slam import LandmarkMeasurement
-from ..geometry import wrap_angle
+from ..geometry import wrap_angle, wrap_angle_scalar
 from ..hardware import URG_STEP
 from .kmeans import KMeans, choose_k
 from .objects import (
     LaserObject,
     ObjectConfig,
+    _center_cov,
+    _known_radius_center,
+    _known_radius_points,
     _object_from_points,
-    fit_circle_known_radius,
-    known_radius_center_cov,
+    _range_bearing_cov,
     object_from_points,
-    range_bearing_cov,
 )
 from .scan import (
     Scan,
     SegmentConfig,
+    _extents,
+    _segment_bounds,
+    _segment_ends,
+    _wall_directions,
     filter_angle,
     filter_range,
     rows_to_scan,
-    segment,
-    segment_extents,
-    wall_directions,
 )
 from .vision import NAO_HFOV, Detection
 
@@ -119,9 +122,48 @@ def match_by_bearing(
         with np.errstate(invalid="ignore"):
             far = np.abs(dr[:, None] - orr[None, :]) > range_gate[0] + range_gate[1] * dr[:, None]
         ok &= ~(far & np.isfinite(dr)[:, None])
+    return _assign(cost, ok)
+
+
+def _assign(cost: Array, ok: NDArray[np.bool_]) -> list[tuple[int, int]]:
+    """The admissible pairs ``(i, j)`` (``ok``) of a least-``cost`` one-to-one assignment."""
     big = 1e6 + cost.max()
     rows, cols = linear_sum_assignment(np.where(ok, cost, big))
     return [(int(i), int(j)) for i, j in zip(rows, cols, strict=True) if ok[i, j]]
+
+
+def _match_by_bearing_floats(
+    det_bearings: list[float],
+    obj_bearings: list[float],
+    max_diff: float,
+    det_ranges: list[float],
+    obj_ranges: list[float],
+    range_gate: tuple[float, float],
+) -> list[tuple[int, int]]:
+    """:func:`match_by_bearing` of a few detections and objects given as float lists (the
+    mission's every period: numpy's per-call cost dominates at this size).
+
+    The cost and gate are the same numbers, worked out in floats
+    (:func:`~nao_teach.geometry.wrap_angle_scalar`); when the admissible pairs are already one
+    to one (each detection and object in at most one), they are the answer: an assignment
+    that dropped one of them would pay the gated-out cost instead, more than all admissible
+    costs together. Otherwise the Hungarian assignment of :func:`match_by_bearing` decides.
+    """
+    if not det_bearings or not obj_bearings:
+        return []
+    g0, g1 = range_gate
+    cost = [[abs(wrap_angle_scalar(a - b)) for b in obj_bearings] for a in det_bearings]
+    ok = []
+    for ci, dr in zip(cost, det_ranges, strict=True):
+        okr = [c <= max_diff for c in ci]
+        if math.isfinite(dr):  # a detection with a range: gate the objects' ranges too
+            lim = g0 + g1 * dr
+            okr = [o and not abs(dr - r) > lim for o, r in zip(okr, obj_ranges, strict=True)]
+        ok.append(okr)
+    pairs = [(i, j) for i, okr in enumerate(ok) for j, o in enumerate(okr) if o]
+    if len({i for i, _ in pairs}) == len(pairs) == len({j for _, j in pairs}):
+        return pairs
+    return _assign(np.array(cost), np.array(ok))
 
 
 def _radius_of(cfg: FusionConfig, lid: int) -> float | None:
@@ -151,12 +193,12 @@ def fuse(
     cfg = cfg or FusionConfig()
     dets = list(detections)
     objs = list(objects)
-    pairs = match_by_bearing(
-        [d.bearing for d in dets],
-        [o.bearing for o in objs],
+    pairs = _match_by_bearing_floats(
+        [float(d.bearing) for d in dets],
+        [float(o.bearing) for o in objs],
         cfg.max_bearing_diff,
-        [np.nan if d.range is None else d.range for d in dets],
-        [o.range for o in objs],
+        [math.nan if d.range is None else float(d.range) for d in dets],
+        [float(o.range) for o in objs],
         cfg.range_gate,
     )
     meas: list[LandmarkMeasurement] = []
@@ -268,25 +310,54 @@ def scan_objects(
     """
     cfg = cfg or PerceptionConfig()
     if segments is None:
-        segments = segment(scan, cfg.segment)
-    extents = segment_extents(scan.points, segments)
+        bounds = _segment_bounds(scan, cfg.segment)
+    else:  # the segments' points, in their order, as one scan of contiguous segments
+        idx = np.concatenate(segments) if segments else np.zeros(0, dtype=np.intp)
+        scan = Scan(scan.points[idx], scan.ranges[idx], scan.angles[idx], scan.n_dropped)
+        stops = np.cumsum([len(s) for s in segments]).tolist()
+        bounds = list(zip([0, *stops[:-1]], stops, strict=True))
+    ends = _segment_ends(scan.points, bounds)
+    return _scan_objects(scan, camera_bearings, cfg, bounds, ends)[0]
+
+
+def _scan_objects(
+    scan: Scan,
+    camera_bearings: Sequence[float] | None,
+    cfg: PerceptionConfig,
+    bounds: list[tuple[int, int]],
+    ends: list[list[float]],
+    exact_angles: bool = False,
+    window: tuple[float, float] | None = None,
+) -> tuple[list[LaserObject], list[tuple[float, float]]]:
+    """:func:`scan_objects` of the segments ``scan[a:b]`` of ``bounds`` (their
+    :func:`~nao_teach.perception.scan._segment_ends` given), with each object's least and
+    largest point bearing [rad] when ``exact_angles``: the scan's angles are then ``arctan2``
+    of its points (:func:`_scan_of_points`), so they are read, not computed again.
+
+    ``window = (lo, hi)`` (with ``exact_angles``): only the objects whose points' bearings
+    all lie strictly between ``lo`` and ``hi`` [rad] are made and returned (the others are
+    dropped by the caller: their centres and covariances are not worked out).
+    """
+    extents = _extents(ends, [b - a for a, b in bounds])
     keep = [i for i, e in enumerate(extents) if e <= cfg.max_object_size]
-    segs = [segments[i] for i in keep]
+    segs = [bounds[i] for i in keep]
     if not segs:
-        return []
-    pts = scan.points[np.concatenate(segs)]
+        return [], []
+    P = scan.points
+    parts = [P[a:b] for a, b in segs]
+    pts = np.concatenate(parts) if len(parts) > 1 else parts[0].copy()
     n_pts = pts.shape[0]  # the points of one scan are distinct (one per bearing)
     if not np.isfinite(pts).all():  # checked once here, not again for each object
         raise ValueError("scan_objects: the scan's points contain NaN/inf")
-    if camera_bearings is not None:
+    lengths = [b - a for a, b in segs]
+    if camera_bearings is not None or exact_angles:
         # a few detections and segments: counted in floats (numpy's per-call cost dominates)
+        a_ends = scan.angles[[i for a, b in segs for i in (a, b - 1)]].tolist()
+        spans = list(zip(a_ends[::2], a_ends[1::2], strict=True))
+    if camera_bearings is not None:
         cam = np.asarray(camera_bearings, dtype=float).reshape(-1).tolist()
         gate = cfg.fusion.max_bearing_diff
-        ends = scan.angles[[i for s in segs for i in (s[0], s[-1])]].tolist()
-        k = sum(
-            max(1, sum(lo - gate <= c <= hi + gate for c in cam))
-            for lo, hi in zip(ends[::2], ends[1::2], strict=True)
-        )
+        k = sum(max(1, sum(lo - gate <= c <= hi + gate for c in cam)) for lo, hi in spans)
     elif all(extents[i] <= cfg.single_object_size for i in keep):
         k = len(segs)  # every segment is too small to hold two objects: nothing to choose
     else:
@@ -304,11 +375,13 @@ def scan_objects(
             k = lo
     k = min(max(k, len(segs)), n_pts)
     seg_of = None
+    means: list[Array | None] | None = None
     if k == len(segs):
         # The segments are the clusters' starting means: k-means (eqs. 7–8) only polishes them.
         # sum / n: what .mean gives, bit for bit, without its per-call overhead (hot path)
-        init = np.array([scan.points[s].sum(axis=0) / len(s) for s in segs])
-        seg_of = np.repeat(np.arange(k), [len(s) for s in segs])
+        means = [g.sum(axis=0) / len(g) for g in parts]
+        init = np.array(means)
+        seg_of = np.repeat(np.arange(k), lengths)
         if _segments_are_the_clusters(pts, init, seg_of):
             labels = seg_of  # what k-means converges to from there, at its first assignment
         else:
@@ -316,13 +389,25 @@ def scan_objects(
     else:
         labels = KMeans(k, n_init=cfg.n_init, random_state=cfg.seed).fit(pts).labels_
     if labels is seg_of:  # the clusters are the segments: contiguous runs of pts (checked)
-        ends = np.cumsum([len(s) for s in segs]).tolist()
-        groups = [pts[a:b] for a, b in zip([0, *ends[:-1]], ends, strict=True)]
+        stops = np.cumsum(lengths).tolist()
+        groups = [pts[a:b] for a, b in zip([0, *stops[:-1]], stops, strict=True)]
     else:
-        groups = [pts[labels == i] for i in range(k)]
-        groups = [g for g in groups if len(g)]
-    objs = [_object_from_points(g, None, cfg.objects) for g in groups]
-    return sorted(objs, key=lambda o: o.bearing)
+        means = None
+        sel = [m for m in (labels == i for i in range(k)) if m.any()]
+        groups = [pts[m] for m in sel]
+        if exact_angles:  # a cluster's points keep the scan's order: its bearings increase
+            ang = scan.angles[np.concatenate([np.arange(a, b) for a, b in segs])]
+            spans = [(float(g[0]), float(g[-1])) for g in (ang[m] for m in sel)]
+    if not exact_angles:
+        spans = [None] * len(groups)
+    made = zip(groups, means or [None] * len(groups), spans, strict=True)
+    if window is not None:
+        lo, hi = window
+        made = [(g, mu, sp) for g, mu, sp in made if sp[0] > lo and sp[1] < hi]
+        spans = [sp for _, _, sp in made]
+    objs = [_object_from_points(g, None, cfg.objects, mu, sp) for g, mu, sp in made]
+    order = sorted(range(len(objs)), key=lambda i: objs[i].bearing)
+    return [objs[i] for i in order], [spans[i] for i in order] if exact_angles else []
 
 
 def _segments_are_the_clusters(
@@ -338,7 +423,8 @@ def _segments_are_the_clusters(
     """
     if means.shape[0] == 1:
         return True
-    d2 = np.square(pts[:, None, :] - means[None]).sum(axis=2)  # (N, k)
+    d = np.square(pts[:, None, :] - means[None])
+    d2 = d[..., 0] + d[..., 1]  # (N, k): the sum over x, y (a 2-term sum is one addition)
     rows = np.arange(pts.shape[0])
     own = d2[rows, seg_of].copy()
     d2[rows, seg_of] = np.inf
@@ -464,16 +550,27 @@ def known_radius_measurement(
     """
     cfg = cfg or LaserSettings()
     p = np.asarray(points, dtype=float).reshape(-1, 2)
-    c, rms = fit_circle_known_radius(p, radius)
-    r = float(np.hypot(*c))
-    z = np.array([r, math.atan2(c[1], c[0])])
-    ranges = np.hypot(p[:, 0], p[:, 1])
-    s_b = np.maximum(cfg.laser_sigma[0], cfg.laser_sigma[1] * ranges)
-    cov_xy = known_radius_center_cov(p, c, s_b)
-    if not np.all(np.isfinite(cov_xy)):  # one point: the spread of a beam around the rim
-        cov_xy = np.eye(2) * (radius**2 + float(s_b.max()) ** 2)
-    R = range_bearing_cov(c, cov_xy, cfg.objects)
+    # fit_circle_known_radius and known_radius_center_cov, sharing the offsets of the points
+    # from the fitted centre and their ranges (the same numbers, computed once)
+    XY = _known_radius_points(p, radius)
+    cx, cy = _known_radius_center(p, XY, radius, 8)
+    x, y = XY
+    dx, dy = x - cx, y - cy
+    dist = np.hypot(dx, dy)
+    res = dist - radius
     n = p.shape[0]
+    rms = math.sqrt(float(res @ res) / n)
+    r = float(np.hypot(cx, cy))
+    z = np.array([r, math.atan2(cy, cx)])
+    ranges = np.hypot(x, y)
+    s_b = np.maximum(cfg.laser_sigma[0], cfg.laser_sigma[1] * ranges)
+    cov = _center_cov(x, y, dx, dy, dist, ranges, s_b**2)
+    if cov is None or not all(math.isfinite(v) for v in cov):
+        # one point: the spread of a beam around the rim
+        v = radius**2 + float(s_b.max()) ** 2
+        cov = (v, 0.0, v)
+    c00, c01, c11 = cov
+    R = _range_bearing_cov(cx, cy, c00, c01, c01, c11, cfg.objects)
     if cfg.shape_residual_in_r and n > 2:
         excess2 = max(0.0, rms**2 - float((s_b @ s_b) / n) * (n - 2) / n)
         R[0, 0] += 4.0 * excess2
@@ -490,8 +587,27 @@ def _scan_of_points(P: Array) -> Scan:
     """Points in R (N, 2), in any order → a :class:`Scan` sorted by bearing."""
     ranges = np.hypot(P[:, 0], P[:, 1])
     angles = np.arctan2(P[:, 1], P[:, 0])
+    if P.shape[0] < 2 or (angles[1:] - angles[:-1]).min() >= 0.0:
+        return Scan(P, ranges, angles)  # a laser's points come in order: the sort is the same
     order = np.argsort(angles, kind="stable")
     return Scan(P[order], ranges[order], angles[order])
+
+
+def _nearest_in_bearing(objs: Sequence[LaserObject], bearing: float) -> LaserObject:
+    """The first of ``objs`` nearest ``bearing`` [rad] (the first with exactly that bearing)."""
+    b = float(bearing)
+    for o in objs:
+        if o.bearing == b:
+            return o
+    return min(objs, key=lambda o: abs(wrap_angle_scalar(o.bearing - b)))
+
+
+@functools.lru_cache(maxsize=16)
+def _perception_config(cfg: LaserSettings) -> PerceptionConfig:
+    """The :class:`PerceptionConfig` of :func:`perceive_points` for ``cfg`` (frozen: made once
+    per settings, not every period). No landmark radii for :func:`fuse`:
+    :func:`known_radius_measurement` fits each match once."""
+    return PerceptionConfig(max_object_size=cfg.max_object_size, objects=cfg.objects)
 
 
 def _camera_only(detections: Sequence[Detection], cfg: LaserSettings) -> list[LandmarkMeasurement]:
@@ -542,23 +658,22 @@ def perceive_points(
     if not len(P):
         return ScanPerception(_camera_only(dets, cfg), np.zeros((0, 2)), np.zeros(0), P)
     scan = _scan_of_points(P)
-    # no landmark radii for fuse: known_radius_measurement fits each match once
-    pcfg = PerceptionConfig(max_object_size=cfg.max_object_size, objects=cfg.objects)
-    segs = segment(scan, pcfg.segment)
-    walls = wall_directions(scan.points, segs)
-    objs = scan_objects(scan, [d.bearing for d in dets] if dets else None, pcfg, segs)
+    try:
+        pcfg = _perception_config(cfg)
+    except TypeError:  # settings holding a list somewhere: not hashable, not cached
+        pcfg = _perception_config.__wrapped__(cfg)
+    bounds = _segment_bounds(scan, pcfg.segment)
+    ends = _segment_ends(scan.points, bounds)
+    walls = _wall_directions(scan.points, bounds, ends)
+    cam = [d.bearing for d in dets] if dets else None
     lo = max(float(cfg.laser_angle[0]), -LASER_EDGE) + 3 * URG_STEP
     hi = min(float(cfg.laser_angle[1]), LASER_EDGE) - 3 * URG_STEP
-
-    def inside(o: LaserObject) -> bool:
-        a = np.arctan2(o.points[:, 1], o.points[:, 0])
-        return bool(a.min() > lo and a.max() < hi)
-
-    candidates = [o for o in objs if inside(o)]
+    # an object cut by the edge of the opening (its points' bearings reach it) is dropped
+    candidates = _scan_objects(scan, cam, pcfg, bounds, ends, exact_angles=True, window=(lo, hi))[0]
     meas, rest = fuse(dets, candidates, pcfg.fusion, cfg.objects)
     out: list[LandmarkMeasurement] = []
-    for m in meas:  # m carries its object's bearing exactly
-        o = min(candidates, key=lambda o: abs(float(wrap_angle(o.bearing - m.bearing))))
+    for m in meas:  # m carries its object's bearing exactly: the first such candidate
+        o = _nearest_in_bearing(candidates, m.bearing)
         z, R = known_radius_measurement(o.points, mark_radius(m.id), cfg)
         out.append(LandmarkMeasurement(z, R, m.id))
     obs, radii = [], []

@@ -133,10 +133,17 @@ def fit_circle_kasa(points: ArrayLike) -> tuple[Array, float, float]:
 
 def _kasa(p: Array, mu: Array) -> tuple[Array, float, float]:
     """:func:`fit_circle_kasa` of valid points ``p`` (n >= 3, 2) with their mean ``mu`` (2,)."""
-    q = p - mu  # centred: better conditioned
+    cx, cy, rho, rms = _kasa_centred(p - mu)  # centred: better conditioned
+    return np.array([cx, cy]) + mu, rho, rms
+
+
+def _kasa_centred(q: Array) -> tuple[float, float, float, float]:
+    """Kåsa's fit of centred points ``q`` (n >= 3, 2): centre ``(cx, cy)`` relative to their
+    mean [m], radius [m], rms geometric residual [m]."""
     # Normal equations of min ‖[2q 1] s − ‖q‖²‖ (3 × 3, solved directly: fast on small sets).
     x, y = q[:, 0], q[:, 1]
-    z = x * x + y * y
+    qq = q * q
+    z = qq[:, 0] + qq[:, 1]  # x² + y², squared in one call
     n = float(q.shape[0])
     sxx, sxy, syy = float(x @ x), float(x @ y), float(y @ y)
     # centred data: Σx = Σy = 0, so the system splits into a 2 × 2 for the centre and c = mean z
@@ -149,9 +156,11 @@ def _kasa(p: Array, mu: Array) -> tuple[Array, float, float]:
     if not math.isfinite(r2) or r2 <= 0:
         raise ValueError("fit_circle_kasa: degenerate fit")
     rho = math.sqrt(r2)
-    e = np.sqrt((x - cx) ** 2 + (y - cy) ** 2) - rho
+    d = q - (cx, cy)
+    np.multiply(d, d, out=d)  # (x − cx)², (y − cy)² in one call each step
+    e = np.sqrt(d[:, 0] + d[:, 1]) - rho
     rms = math.sqrt(float(e @ e) / n)
-    return np.array([cx, cy]) + mu, rho, rms
+    return cx, cy, rho, rms
 
 
 def fit_circle_known_radius(
@@ -167,24 +176,42 @@ def fit_circle_known_radius(
     center (2,) [m], rms residual [m].
     """
     p = np.asarray(points, dtype=float)
+    XY = _known_radius_points(p, radius)
+    cx, cy = _known_radius_center(p, XY, radius, iterations)
+    res = np.hypot(XY[0] - cx, XY[1] - cy) - radius
+    return np.array([cx, cy]), math.sqrt(float(res @ res) / p.shape[0])
+
+
+def _known_radius_points(p: Array, radius: float) -> Array:
+    """The checks of :func:`fit_circle_known_radius`; returns the points as rows (2, n)."""
     if p.ndim != 2 or p.shape[0] < 1:
         raise ValueError(f"fit_circle_known_radius: need (n, 2) points, got {p.shape}")
     if not radius > 0:
         raise ValueError(f"fit_circle_known_radius: radius must be > 0, got {radius}")
+    return np.ascontiguousarray(p.T)
+
+
+def _known_radius_center(
+    p: Array, XY: Array, radius: float, iterations: int
+) -> tuple[float, float]:
+    """Gauss–Newton of :func:`fit_circle_known_radius` on checked points ``p`` (n, 2), also
+    given as rows ``XY`` (2, n): the centre ``(cx, cy)`` [m]."""
     n = p.shape[0]
-    m = p.sum(axis=0) / n  # .mean's value without its call overhead
-    c = m + radius * m / max(np.hypot(*m), 1e-9)
-    cx, cy = float(c[0]), float(c[1])
+    mx, my = (p.sum(axis=0) / n).tolist()  # .mean's value without its call overhead
+    # the centroid pushed radius away from the robot: m + radius m / max(‖m‖, 1e-9), in floats
+    h = max(float(np.hypot(mx, my)), 1e-9)
+    cx, cy = mx + radius * mx / h, my + radius * my / h
     # The 2 × 2 normal equations JᵀJ s = −Jᵀres in closed form (J rows: −(p_i − c)/‖p_i − c‖):
     # numpy's det/solve cost more in call overhead than the arithmetic of a few beams. The
     # iteration works on one (3, n) block [Jx; Jy; res] so that one product gives JᵀJ and
     # Jᵀres together (per-call overhead, not arithmetic, is the cost at a few beams).
-    XY = np.ascontiguousarray(p.T)  # (2, n)
     JR = np.empty((3, n))
     D = np.empty((2, n))
+    C = np.empty((2, 1))  # the centre as a column (set in place: no array built per round)
     dist = JR[2]
     for _ in range(iterations if n >= 2 else 0):
-        np.subtract(XY, [[cx], [cy]], out=D)
+        C[0, 0], C[1, 0] = cx, cy
+        np.subtract(XY, C, out=D)
         np.hypot(D[0], D[1], out=dist)
         np.maximum(dist, 1e-12, out=dist)
         np.divide(D, dist, out=JR[:2])  # −J: the sign cancels in JᵀJ and in s
@@ -197,8 +224,7 @@ def fit_circle_known_radius(
         cx, cy = cx + sx, cy + sy
         if sx * sx + sy * sy < 1e-16:
             break
-    res = np.hypot(p[:, 0] - cx, p[:, 1] - cy) - radius
-    return np.array([cx, cy]), math.sqrt(float(res @ res) / n)
+    return cx, cy
 
 
 def known_radius_center_cov(points: ArrayLike, center: ArrayLike, sigma_r: ArrayLike) -> Array:
@@ -229,21 +255,33 @@ def known_radius_center_cov(points: ArrayLike, center: ArrayLike, sigma_r: Array
     cx, cy = (float(v) for v in np.asarray(center, dtype=float))
     x, y = p[:, 0], p[:, 1]
     dx, dy = x - cx, y - cy
-    dist = np.hypot(dx, dy)
-    rng = np.hypot(x, y)
-    ok = (dist > 1e-12) & (rng > 1e-12)
-    if not ok.all():
-        x, y, dx, dy, dist, rng = x[ok], y[ok], dx[ok], dy[ok], dist[ok], rng[ok]
+    s2 = np.broadcast_to(np.asarray(sigma_r, dtype=float) ** 2, (p.shape[0],))
+    cov = _center_cov(x, y, dx, dy, np.hypot(dx, dy), np.hypot(x, y), s2)
+    if cov is None:
+        return np.diag([np.inf, np.inf])
+    c00, c01, c11 = cov
+    return np.array([[c00, c01], [c01, c11]])
+
+
+def _center_cov(
+    x: Array, y: Array, dx: Array, dy: Array, dist: Array, rng: Array, s2: Array
+) -> tuple[float, float, float] | None:
+    """:func:`known_radius_center_cov` as its entries ``(c00, c01, c11)`` [m²], from the points
+    ``x, y`` (n,), their offsets ``dx, dy`` from the centre and ``dist`` to it, their ranges
+    ``rng`` and the beams' variances ``s2`` (n,); None when the centre is not fixed."""
+    if dist.size and not (dist.min() > 1e-12 and rng.min() > 1e-12):
+        ok = (dist > 1e-12) & (rng > 1e-12)
+        x, y, dx, dy, dist, rng, s2 = x[ok], y[ok], dx[ok], dy[ok], dist[ok], rng[ok], s2[ok]
     nx, ny = dx / dist, dy / dist
     cos_i = (nx * x + ny * y) / rng
-    s2 = np.broadcast_to(np.asarray(sigma_r, dtype=float) ** 2, (p.shape[0],))[ok]
     # A = Σ n nᵀ and W = Σ w n nᵀ as their three distinct entries (2 × 2 in closed form)
     a, b, d = float(nx @ nx), float(nx @ ny), float(ny @ ny)
     det = a * d - b * b
     if nx.shape[0] < 2 or det < 1e-12:
-        return np.diag([np.inf, np.inf])
+        return None
     w = s2 * cos_i**2
-    wa, wb, wd = float((w * nx) @ nx), float((w * nx) @ ny), float((w * ny) @ ny)
+    wnx = w * nx
+    wa, wb, wd = float(wnx @ nx), float(wnx @ ny), float((w * ny) @ ny)
     # A⁻¹ = [[d, −b], [−b, a]] / det;  cov = A⁻¹ W A⁻¹ (symmetric by construction)
     ia, ib, idd = d / det, -b / det, a / det
     ua, ub = ia * wa + ib * wb, ia * wb + ib * wd  # first row of A⁻¹ W
@@ -251,7 +289,7 @@ def known_radius_center_cov(points: ArrayLike, center: ArrayLike, sigma_r: Array
     c00 = ua * ia + ub * ib
     c01 = 0.5 * ((ua * ib + ub * idd) + (va * ia + vb * ib))
     c11 = va * ib + vb * idd
-    return np.array([[c00, c01], [c01, c11]])
+    return c00, c01, c11
 
 
 def range_bearing_cov(center: ArrayLike, cov_xy: ArrayLike, cfg: ObjectConfig) -> Array:
@@ -261,10 +299,18 @@ def range_bearing_cov(center: ArrayLike, cov_xy: ArrayLike, cfg: ObjectConfig) -
     floor ``diag(σ_r², σ_φ²)`` — the spread of a few points can be tiny, the laser is not.
     """
     x, y = (float(v) for v in np.asarray(center, dtype=float))
+    (sxx, sxy), (syx, syy) = np.asarray(cov_xy, dtype=float).tolist()
+    return _range_bearing_cov(x, y, sxx, sxy, syx, syy, cfg)
+
+
+def _range_bearing_cov(
+    x: float, y: float, sxx: float, sxy: float, syx: float, syy: float, cfg: ObjectConfig
+) -> Array:
+    """:func:`range_bearing_cov` of a centre ``(x, y)`` and ``cov_xy = [[sxx, sxy], [syx, syy]]``
+    given as floats (the hot path's objects: no arrays to unpack)."""
     r2 = max(x * x + y * y, 1e-12)
     r = math.sqrt(r2)
     sr = max(cfg.sigma_r_min, cfg.sigma_r_rel * r)
-    (sxx, sxy), (syx, syy) = np.asarray(cov_xy, dtype=float).tolist()
     # J Σ Jᵀ with J = [[x/r, y/r], [−y/r², x/r²]], written out (2 × 2)
     j00, j01, j10, j11 = x / r, y / r, -y / r2, x / r2
     t00, t01 = j00 * sxx + j01 * syx, j00 * sxy + j01 * syy
@@ -302,38 +348,57 @@ def object_from_points(
     return _object_from_points(p, radius, cfg or ObjectConfig())
 
 
-def _object_from_points(p: Array, radius: float | None, cfg: ObjectConfig) -> LaserObject:
-    """:func:`object_from_points` of points already checked: (n >= 1, 2) finite floats."""
+def _object_from_points(
+    p: Array,
+    radius: float | None,
+    cfg: ObjectConfig,
+    centroid: Array | None = None,
+    span: tuple[float, float] | None = None,
+) -> LaserObject:
+    """:func:`object_from_points` of points already checked: (n >= 1, 2) finite floats.
+
+    ``centroid``: ``p.sum(axis=0) / n`` when the caller has it; ``span``: the least and the
+    largest of ``arctan2(p[:, 1], p[:, 0])`` when the caller has them (a scan's own angles).
+    """
     n = p.shape[0]
-    centroid = p.sum(axis=0) / n  # .mean's value without its call overhead
-    center, rho, method = centroid, None, "centroid"
+    if centroid is None:
+        centroid = p.sum(axis=0) / n  # .mean's value without its call overhead
+    q = p - centroid
+    mx, my = centroid.tolist()
+    (cx, cy), rho, method = (mx, my), None, "centroid"
     if radius is not None:
-        center, _ = fit_circle_known_radius(p, radius)
+        cx, cy = fit_circle_known_radius(p, radius)[0].tolist()
         rho, method = float(radius), "known_radius"
     elif n >= cfg.min_points_circle:
         try:
-            c, r, rms = _kasa(p, centroid)
+            kx, ky, r, rms = _kasa_centred(q)
         except ValueError:
-            c = None
+            r = math.nan
+        else:
+            kx, ky = kx + mx, ky + my  # np.array([kx, ky]) + mu, as floats
         if (
-            c is not None
-            and cfg.min_radius <= r <= cfg.max_radius
+            cfg.min_radius <= r <= cfg.max_radius
             and rms <= cfg.max_fit_rms
-            and math.hypot(*c) > math.hypot(*centroid)
+            and math.hypot(kx, ky) > math.hypot(mx, my)
         ):
-            center, rho, method = c, r, "circle"
-    q = p - centroid
-    spread = (q.T @ q) / (n - 1) if n >= 2 else np.zeros((2, 2))
-    cov = range_bearing_cov(center, spread / n, cfg)
-    ang = np.arctan2(p[:, 1], p[:, 0])
-    cx, cy = float(center[0]), float(center[1])
+            (cx, cy), rho, method = (kx, ky), r, "circle"
+    if n >= 2:
+        # the spread of the points over n: (qᵀq / (n − 1)) / n, entry by entry
+        (sxx, sxy), (syx, syy) = (q.T @ q).tolist()
+        m = n - 1
+        cov = _range_bearing_cov(cx, cy, sxx / m / n, sxy / m / n, syx / m / n, syy / m / n, cfg)
+    else:
+        cov = _range_bearing_cov(cx, cy, 0.0, 0.0, 0.0, 0.0, cfg)
+    if span is None:
+        ang = np.arctan2(p[:, 1], p[:, 0])
+        span = (ang.min(), ang.max())
     return LaserObject(
         center=np.array([cx, cy]),
         range=math.hypot(cx, cy),
         bearing=math.atan2(cy, cx),
         cov=cov,
         radius=rho,
-        width=float(ang.max() - ang.min() + cfg.sigma_phi),
+        width=float(span[1] - span[0] + cfg.sigma_phi),
         n_points=n,
         method=method,
         points=p,

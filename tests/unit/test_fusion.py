@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -285,3 +287,84 @@ def test_skipping_the_choice_of_k_when_it_cannot_matter_changes_nothing(monkeypa
                 assert np.array_equal(a.points, b.points)
                 assert np.array_equal(a.center, b.center) and np.array_equal(a.cov, b.cov)
     assert skipped > 0 and searched > 0
+
+
+def test_float_matching_equals_match_by_bearing():
+    """The mission's float matching gives match_by_bearing's pairs: random detections and
+    objects (conflicts, where the Hungarian assignment decides, and one-to-one gates), ranges
+    known or NaN."""
+    from nao_teach.perception.fusion import _match_by_bearing_floats
+
+    rng = np.random.default_rng(3)
+    n_direct = n_hungarian = 0
+    for _ in range(400):
+        nd, no = rng.integers(0, 5), rng.integers(0, 6)
+        db, ob = rng.uniform(-1.0, 1.0, nd).tolist(), rng.uniform(-1.0, 1.0, no).tolist()
+        dr = [float(v) if rng.random() < 0.5 else math.nan for v in rng.uniform(0.2, 3.0, nd)]
+        orr = rng.uniform(0.2, 3.0, no).tolist()
+        gate = float(rng.choice([0.05, 0.3, 1.0]))
+        ref = match_by_bearing(db, ob, gate, dr, orr, (0.15, 0.25))
+        got = _match_by_bearing_floats(db, ob, gate, dr, orr, (0.15, 0.25))
+        assert got == ref
+        ok = [(i, j) for i in range(nd) for j in range(no) if abs(db[i] - ob[j]) <= gate]
+        if len({i for i, _ in ok}) < len(ok) or len({j for _, j in ok}) < len(ok):
+            n_hungarian += 1
+        else:
+            n_direct += 1
+    assert n_direct > 50 and n_hungarian > 50
+
+
+def test_scan_objects_with_its_segments_given_is_the_same():
+    """scan_objects(segments=segment(scan)) gives the objects it finds on its own (the given
+    segments are gathered into a scan of contiguous runs), with and without a camera count."""
+    from nao_teach.perception import fusion
+    from nao_teach.perception.scan import segment
+
+    for seed in range(4):
+        scan = fusion._scan_of_points(_touching_objects_scan(np.random.default_rng(seed)))
+        segs = segment(scan)
+        for cam in (None, [-1.0, -0.5, 0.0, 0.5, 1.0]):
+            a = fusion.scan_objects(scan, cam, PerceptionConfig())
+            b = fusion.scan_objects(scan, cam, PerceptionConfig(), segments=segs)
+            assert len(a) == len(b) > 0
+            for u, v in zip(a, b, strict=True):
+                assert np.array_equal(u.points, v.points) and np.array_equal(u.cov, v.cov)
+                assert u.bearing == v.bearing and u.width == v.width
+
+
+def test_known_radius_measurement_is_its_textbook_parts():
+    """known_radius_measurement shares the fit's offsets and ranges with the covariance: the
+    same z and R, bit for bit, as fit_circle_known_radius → known_radius_center_cov →
+    range_bearing_cov (plus the shape term), on noisy arcs, a box corner and one point."""
+    from nao_teach.perception.fusion import LaserSettings, known_radius_measurement
+    from nao_teach.perception.objects import (
+        fit_circle_known_radius,
+        known_radius_center_cov,
+        range_bearing_cov,
+    )
+
+    rng = np.random.default_rng(11)
+    cfg = LaserSettings()
+    cases = []
+    for _ in range(40):
+        c = rng.uniform(0.5, 3.0) * np.array([1.0, rng.uniform(-1.0, 1.0)])
+        t = np.pi + math.atan2(c[1], c[0]) + np.linspace(-1.2, 1.2, int(rng.integers(3, 40)))
+        cases.append(c + 0.06 * np.c_[np.cos(t), np.sin(t)] + rng.normal(0, 0.003, (len(t), 2)))
+    cases += [np.array([[1.0, 0.0], [1.0, 0.1], [1.1, 0.1]]), np.array([[1.2, 0.3]])]
+    for p in cases:
+        z, R = known_radius_measurement(p, 0.06, cfg)
+        c, rms = fit_circle_known_radius(p, 0.06)
+        ranges = np.hypot(p[:, 0], p[:, 1])
+        s_b = np.maximum(cfg.laser_sigma[0], cfg.laser_sigma[1] * ranges)
+        cov = known_radius_center_cov(p, c, s_b)
+        if not np.all(np.isfinite(cov)):
+            cov = np.eye(2) * (0.06**2 + float(s_b.max()) ** 2)
+        ref = range_bearing_cov(c, cov, cfg.objects)
+        n = len(p)
+        if n > 2:
+            e2 = max(0.0, rms**2 - float((s_b @ s_b) / n) * (n - 2) / n)
+            r = float(np.hypot(*c))
+            ref[0, 0] += 4.0 * e2
+            ref[1, 1] += 4.0 * e2 / max(r, 1e-3) ** 2
+        assert np.array_equal(z, [np.hypot(*c), math.atan2(c[1], c[0])])
+        assert np.array_equal(R, ref)

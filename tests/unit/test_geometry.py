@@ -46,8 +46,11 @@ def test_wrap_angle_scalar_equals_array_version():
     assert np.all(w >= -np.pi) and np.all(w < np.pi)
     scalar = np.array([G.wrap_angle_scalar(float(x)) for x in a])
     assert np.array_equal(scalar, w)
-    # each element of the array version is the 0-d version of that element
-    assert np.array_equal(w[:50], [float(G.wrap_angle(x)) for x in a[:50]])
+    # each element of the array version is the 0-d version of that element (a float's path)
+    assert np.array_equal(w, [float(G.wrap_angle(x)) for x in a])
+    assert np.array_equal(w, [float(G.wrap_angle(float(x))) for x in a])
+    one = G.wrap_angle(4.0)
+    assert isinstance(one, np.ndarray) and one.shape == () and one.dtype == float
     # the angle is kept: same sine and cosine (up to the rounding of a + pi for big a)
     small = np.abs(a) < 1e3
     assert np.allclose(np.cos(w[small]), np.cos(a[small]), atol=1e-12)
@@ -170,3 +173,48 @@ def test_ray_fan_matches_ray_cast_on_a_laser_fan_with_awkward_primitives():
     rf, hf = fan.cast(6.0, None, None)
     assert np.all(np.isinf(rf)) and np.all(hf == -1)
     assert not fan.dx.flags.writeable
+
+
+def test_pose_algebra_in_floats_is_numpys():
+    """compose, inverse and between work in Python floats and math: the numbers of numpy's
+    element-wise formulas (np.cos/np.sin of the angles, wrap_angle), bit for bit, on random
+    poses, angles at and near ±π and large ones."""
+    rng = np.random.default_rng(8)
+    A, B = rng.normal(0, 3, (3000, 3)), rng.normal(0, 0.5, (3000, 3))
+    edge = [np.pi, -np.pi, np.nextafter(np.pi, 0), np.nextafter(-np.pi, -4), 0.0, 50.0]
+    A[:36, 2], B[:36, 2] = np.repeat(edge, 6), np.tile(edge, 6)
+    ca, sa = np.cos(A[:, 2]), np.sin(A[:, 2])
+    AB = np.c_[A[:, 0] + ca * B[:, 0] - sa * B[:, 1], A[:, 1] + sa * B[:, 0] + ca * B[:, 1]]
+    AB = np.c_[AB, G.wrap_angle(A[:, 2] + B[:, 2])]
+    Ai = np.c_[-ca * A[:, 0] - sa * A[:, 1], sa * A[:, 0] - ca * A[:, 1], G.wrap_angle(-A[:, 2])]
+    ci, si = np.cos(Ai[:, 2]), np.sin(Ai[:, 2])
+    AiB = np.c_[Ai[:, 0] + ci * B[:, 0] - si * B[:, 1], Ai[:, 1] + si * B[:, 0] + ci * B[:, 1]]
+    AiB = np.c_[AiB, G.wrap_angle(Ai[:, 2] + B[:, 2])]
+    for a, b, ab, ai, aib in zip(A, B, AB, Ai, AiB, strict=True):
+        assert np.array_equal(G.compose(a, b), ab)
+        assert np.array_equal(G.inverse(a), ai)
+        assert np.array_equal(G.between(a, b), aib)
+    assert G.compose([1, 2, 0], (0, 0, 1)).dtype == float  # any sequence of numbers
+
+
+def test_fan_arcs_in_floats_are_numpys():
+    """RayFan's primitive arcs are worked out in floats: numpy's element-wise numbers
+    (arctan2, minimum/maximum, the ±π wrap, hypot, arcsin) bit for bit, on random segments
+    and circles, some around the origin and some passing behind it."""
+    rng = np.random.default_rng(10)
+    eps = 1e-9
+    for _ in range(300):
+        m, k = int(rng.integers(0, 8)), int(rng.integers(0, 5))
+        pts = rng.normal(0, 2, (2 * m + k, 2))
+        radii = rng.uniform(0.01, 3.0, k)  # some circles hold the origin
+        lo, hi, dc = G._arcs(pts, m, radii, eps)
+        ang = np.arctan2(pts[:, 1], pts[:, 0])
+        ap, aq = ang[:m], ang[m : 2 * m]
+        lo_s, hi_s = np.minimum(ap, aq), np.maximum(ap, aq)
+        wrap = hi_s - lo_s > np.pi
+        d = np.hypot(pts[2 * m :, 0], pts[2 * m :, 1])
+        half = np.arcsin(np.minimum(radii / np.maximum(d, 1e-300), 1.0))
+        ref_lo = np.r_[np.where(wrap, hi_s, lo_s) - eps, ang[2 * m :] - half - eps]
+        ref_hi = np.r_[np.where(wrap, lo_s + 2 * np.pi, hi_s) + eps, ang[2 * m :] + half + eps]
+        assert np.array_equal(lo, ref_lo) and np.array_equal(hi, ref_hi)
+        assert np.array_equal(dc, d)
