@@ -45,6 +45,8 @@ def real(v: Any) -> float | None:
     large for a float becomes ±inf, so it fails the finiteness checks instead of raising
     ``OverflowError``.
     """
+    if type(v) is float:  # the common case, first: the ABC check below costs more than this
+        return v
     if isinstance(v, np.ndarray) and v.ndim == 0 and v.dtype.kind in "iuf":
         v = v.item()
     if isinstance(v, bool) or not isinstance(v, numbers.Real):
