@@ -171,6 +171,14 @@ class Robot:
         self._subscribed: set[str] = set()
         self._camera: str | None = None
         self._warned_nav = False
+        #: the simulator runs in this process (``sim://``): its NaoTeachSim answers the sensor
+        #: reads without NAOqi's argument parsing, row lists and copies (the same numbers)
+        self.in_process = self._in_process()
+
+    def _in_process(self) -> bool:
+        if not self.simulated or "NaoTeachSim" not in self._s.services():
+            return False
+        return hasattr(type(self._svc("NaoTeachSim")), "getLaserScan")  # not served over libqi
 
     # -- plumbing ------------------------------------------------------------------------------
 
@@ -305,12 +313,16 @@ class Robot:
 
     def odometry(self) -> np.ndarray:
         """The robot's own pose belief ``[x, y, theta]`` (3,) in FRAME_WORLD (it drifts)."""
+        if self.in_process:
+            return self._svc("NaoTeachSim").getOdometry()
         return np.asarray(self._svc("ALMotion").getRobotPosition(True), dtype=float)
 
     def true_pose(self) -> np.ndarray:
         """Ground truth ``[x, y, theta]`` (3,) in W -- simulator only."""
         if not self.simulated:
             raise RuntimeError("Robot.true_pose: only the simulator knows the true pose")
+        if self.in_process:
+            return self._svc("NaoTeachSim").getTruePoseArray()
         return np.asarray(self._svc("NaoTeachSim").getTruePose(), dtype=float)
 
     def laser_scan(self) -> LaserScan:
@@ -320,12 +332,16 @@ class Robot:
                 "Robot.laser_scan: this robot has no laser head (laser=False or no ALLaser); "
                 "use landmarks() (range from the mark size) instead"
             )
-        rows = self._laser_rows()
-        ok = rows[:, 0] > 0
-        k = int(np.count_nonzero(ok))
-        # NAOqi packs the passing rows at the front: then slices (no gathers) give the same
-        # arrays; anything else is masked
-        sel = slice(0, k) if ok[:k].all() else ok
+        if self.in_process:  # the simulator's own table and its count of passing rows
+            rows, k = self._svc("NaoTeachSim").getLaserScan()
+            sel: slice | np.ndarray = slice(0, k)
+        else:
+            rows = self._laser_rows()
+            ok = rows[:, 0] > 0
+            k = int(np.count_nonzero(ok))
+            # NAOqi packs the passing rows at the front: then slices (no gathers) give the same
+            # arrays; anything else is masked
+            sel = slice(0, k) if ok[:k].all() else ok
         ranges = rows[sel, 0] / 1000.0
         angles = rows[sel, 1].copy()
         points = rows[sel, 2:4] / 1000.0
@@ -334,14 +350,11 @@ class Robot:
     def _laser_rows(self) -> np.ndarray:
         """``Device/Laser/Value`` as an (N, 4) float array, by the cheapest path offered.
 
-        In process, the simulator's own table (no NAOqi row list is built); on ``nao-teach
-        serve``, its typed buffer; on a robot, ``ALMemory.getData`` (the same numbers each way).
+        On ``nao-teach serve``, the simulator's typed buffer; on a robot, ``ALMemory.getData``
+        (the same numbers each way; in process :meth:`laser_scan` reads the table itself).
         """
         if self.simulated:
-            sim = self._svc("NaoTeachSim")
-            if hasattr(type(sim), "getLaserArray"):  # in process (not served over libqi)
-                return sim.getLaserArray()
-            buf = sim.getLaserBuffer()
+            buf = self._svc("NaoTeachSim").getLaserBuffer()
             return np.frombuffer(bytes(buf), dtype="<f8").reshape(-1, 4)
         rows = self._svc("ALMemory").getData(LASER_KEY)
         return np.asarray(rows, dtype=float).reshape(-1, 4)
@@ -349,6 +362,8 @@ class Robot:
     def sonar(self) -> tuple[float, float]:
         """Left and right sonar distances [m] (subscribes ALSonar on first use)."""
         self._subscribe("ALSonar")
+        if self.in_process:
+            return self._svc("NaoTeachSim").getSonarPair()
         mem = self._svc("ALMemory")
         return float(mem.getData(SONAR_LEFT_KEY)), float(mem.getData(SONAR_RIGHT_KEY))
 
@@ -364,7 +379,10 @@ class Robot:
         moved from the camera to R's origin with ``cameraPose_robot``.
         """
         self._subscribe("ALLandMarkDetection")
-        value = self._svc("ALMemory").getData(LANDMARK_KEY)
+        if self.in_process:  # the value itself, not a copy: parse_landmarks only reads it
+            value = self._svc("NaoTeachSim").getLandmarkValue()
+        else:
+            value = self._svc("ALMemory").getData(LANDMARK_KEY)
         # The simulator's sizeX is that of the horizontal distance (a 2-D world); on a robot
         # it is the camera-to-mark distance, which beta tilts below the horizontal.
         return parse_landmarks(

@@ -250,7 +250,7 @@ class MissionRun:
         log["cov"].append(self.slam.pose_cov)
         log["odo"].append(compose(self.start, between(self.odo0, self.odo_prev)))
         if self.sim is not None:
-            log["truth"].append(np.asarray(self.sim.getTruePose(), dtype=float))
+            log["truth"].append(self.robot.true_pose())
         if self.record_scans:
             self.scans.append(np.array(points, dtype=float).reshape(-1, 2))
         log["cmd"].append(np.zeros(3))  # replaced by the command once chosen

@@ -45,6 +45,7 @@ __all__ = [
     "laser_ranges_pymunk",
     "laser_rows",
     "laser_table",
+    "laser_table_count",
     "table_rows",
     "sonar",
     "sonar_echoes",
@@ -76,8 +77,8 @@ _LASER_ANGLES = (np.arange(STEP_FIRST, STEP_LAST + 1) - STEP_CENTER) * hw.URG_ST
 _LASER_ANGLES.flags.writeable = False
 _LASER_DX, _LASER_DY = np.cos(_LASER_ANGLES), np.sin(_LASER_ANGLES)
 _URG_MAX = DETECTING_LENGTH_MAX_MM / 1000.0
-_LASER_DXY = np.stack([_LASER_DX, _LASER_DY])  # (2, N_BEAMS)
-_LASER_DXY.flags.writeable = False
+_LASER_DXY_T = np.stack([_LASER_DX, _LASER_DY], axis=1)  # (N_BEAMS, 2): rows gathered per beam
+_LASER_DXY_T.flags.writeable = False
 #: the N_BEAMS (683) beams as a ready-to-cast fan (read-only arrays)
 _LASER_FAN = RayFan(_LASER_ANGLES, _LASER_DX, _LASER_DY)
 
@@ -181,7 +182,12 @@ def _add_noise(r: Array, rng: np.random.Generator, cfg: LaserConfig) -> Array:
 
     Always draws N_BEAMS normals (so a seed fixes the sequence); misses (``inf``) stay ``inf``.
     """
-    noise = rng.standard_normal(N_BEAMS)
+    return _noisy(r, rng.standard_normal(N_BEAMS), cfg)
+
+
+def _noisy(r: Array, noise: Array, cfg: LaserConfig) -> Array:
+    """Ranges ``r`` (n,) [m] plus ``noise`` (n,) standard normals scaled by the URG's σ (a new
+    array, >= 0); element by element, so a slice of beams gets the numbers of the whole scan."""
     # a miss gets a huge finite sigma (not inf: inf · noise < 0 would give inf - inf = nan)
     sigma = np.where(r < 1.0, cfg.sigma_near, cfg.sigma_far_frac * np.minimum(r, 1e300))
     sigma *= noise
@@ -194,6 +200,13 @@ def _angle_mask(min_angle: float, max_angle: float) -> NDArray[np.bool_]:
     m = (_LASER_ANGLES >= min_angle) & (_LASER_ANGLES <= max_angle)
     m.flags.writeable = False
     return m
+
+
+@lru_cache(maxsize=64)
+def _angle_window(min_angle: float, max_angle: float) -> tuple[int, int]:
+    """The beams ``[i0, i1)`` inside the opening angle: one run, as the angles ascend."""
+    idx = _angle_mask(min_angle, max_angle).nonzero()[0]
+    return (int(idx[0]), int(idx[-1]) + 1) if idx.size else (0, 0)
 
 
 def laser_ranges_pymunk(world: World, max_range: float = DETECTING_LENGTH_MAX_MM / 1000.0) -> Array:
@@ -229,22 +242,32 @@ def laser_table(
     first, in step order, with whole millimetres; the rest are zeros. :func:`table_rows` turns
     it into the list :func:`laser_rows` gives (the same numbers).
     """
+    return laser_table_count(world, config, rng)[0]
+
+
+def laser_table_count(
+    world: World, config: LaserConfig | None = None, rng: np.random.Generator | None = None
+) -> tuple[NDArray[np.float64], int]:
+    """:func:`laser_table` and how many of its rows passed the filters (the first ``k``)."""
     cfg = config or _DEFAULT_LASER
-    r = _true_scan(world)[0]
+    # Only the beams inside the opening angle (one run of steps) are worked on; the noise is
+    # still drawn for all N_BEAMS (the seed's sequence), each beam keeping its own draw.
+    i0, i1 = _angle_window(cfg.min_angle, cfg.max_angle)
+    r = _true_scan(world)[0][i0:i1]
     if rng is not None:
-        r = _add_noise(r, rng, cfg)
+        r = _noisy(r, rng.standard_normal(N_BEAMS)[i0:i1], cfg)
     mm = np.rint(r * 1000.0)  # inf (no hit) fails the length test
-    ok = _angle_mask(cfg.min_angle, cfg.max_angle) & (mm >= cfg.min_length_mm)
+    ok = mm >= cfg.min_length_mm
     ok &= mm <= cfg.max_length_mm
     idx = ok.nonzero()[0]  # one scan of the mask, then gathers
     k = idx.shape[0]
     T = np.zeros((N_BEAMS, 4))
     L = mm.take(idx)
     T[:k, 0] = L
-    T[:k, 1] = _LASER_ANGLES.take(idx)
+    T[:k, 1] = _LASER_ANGLES[i0:i1].take(idx)
     # x, y [mm] as one (k, 2) block: one product, one rounding pass
-    T[:k, 2:] = np.rint(L[:, None] * _LASER_DXY.take(idx, axis=1).T)
-    return T
+    T[:k, 2:] = np.rint(L[:, None] * _LASER_DXY_T[i0:i1].take(idx, axis=0))
+    return T, k
 
 
 def table_rows(table: NDArray[np.float64]) -> list[list]:
@@ -300,14 +323,18 @@ def sonar_limits(profile: str = "nao4") -> tuple[float, float, float]:
 
 def _cone_distances(world: World) -> tuple[Array, NDArray[np.int64]]:
     """Distance² from the chest transducer to each cone beam's hit (both cones), hit index."""
-    r, hit = _true_scan(world)
+    return _cone_d2(world), _true_scan(world)[1][_SONAR_BEAMS]
+
+
+def _cone_d2(world: World) -> Array:
+    """Distance² from the chest transducer to each cone beam's hit (both cones)."""
     # distance² from the transducer at (SONAR_X, 0) to each hit point r (cos a, sin a) of both
     # cones at once (written so that a miss, r = inf, stays inf instead of inf - inf = nan)
-    d2 = r[_SONAR_BEAMS]
+    d2 = _true_scan(world)[0][_SONAR_BEAMS]
     d2 -= _SONAR_CX
     d2 *= d2
     d2 += _SONAR_CY2
-    return d2, hit[_SONAR_BEAMS]
+    return d2
 
 
 def _echo(d: float, rng: np.random.Generator | None, profile: str) -> float:
@@ -335,7 +362,7 @@ def sonar(
     estimate beyond (:func:`sonar_limits`). With ``rng`` a 1 cm Gaussian noise is added to
     in-range echoes (5 % of the distance to estimates).
     """
-    d2 = _cone_distances(world)[0]
+    d2 = _cone_d2(world)
     near = (d2[:_SONAR_SPLIT].min(), d2[_SONAR_SPLIT:].min())
     left, right = (_echo(math.sqrt(float(n2)), rng, profile) for n2 in near)
     return left, right

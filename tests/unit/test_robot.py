@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from nao_teach.naoqi.services import LASER_KEY, NAOqiError, SimSession
+from nao_teach.naoqi.services.base import method_names
 from nao_teach.robot import MAX_SPEED, Robot, mark_range, parse_landmarks
 
 pytestmark = pytest.mark.timeout(60)
@@ -42,6 +43,31 @@ class RealLike:
         if name in self.hidden:
             raise NAOqiError(f"service({name!r}): not offered")
         return self.inner.service(name)
+
+
+class Served:
+    """A simulated session as a libqi client of ``nao-teach serve`` sees it: every service,
+    NaoTeachSim included, but only the methods the server registers (no in-process ones)."""
+
+    def __init__(self, inner: SimSession) -> None:
+        self.inner = inner
+        self.robot = inner.robot
+
+    def services(self) -> list[str]:
+        return self.inner.services()
+
+    def service(self, name: str):
+        return _Proxy(self.inner.service(name))
+
+
+class _Proxy:
+    def __init__(self, svc) -> None:
+        self._svc, self._names = svc, set(method_names(svc))
+
+    def __getattr__(self, name: str):
+        if name not in self._names:
+            raise AttributeError(name)
+        return getattr(self._svc, name)
 
 
 @pytest.fixture
@@ -87,6 +113,33 @@ def test_laser_scan_in_process_builds_no_naoqi_row_list(sim: SimSession) -> None
     # same numbers through a robot-like session, which can only use getData
     real = Robot(RealLike(sim)).laser_scan()
     assert np.array_equal(real.rows, scan.rows) and np.array_equal(real.points, scan.points)
+
+
+def test_in_process_reads_are_the_naoqi_calls(sim: SimSession) -> None:
+    """In process, Robot reads NaoTeachSim's in-process methods; the numbers are those of the
+    NAOqi calls a served client makes (getRobotPosition, getData, getLaserBuffer, getTruePose)."""
+    fast, served = Robot(sim), Robot(Served(sim))
+    assert fast.in_process and served.simulated and not served.in_process
+    assert not Robot(RealLike(sim)).in_process
+    for r in (fast, served):  # subscribe first (a new subscription refreshes the device)
+        r.sonar(), r.landmarks()
+    fast.move(0.08, 0.02, 0.25)
+    seen = 0
+    for k in range(30):
+        sim.sleep(0.1)
+        # either reader may be the first of a period (the one whose read refreshes a device)
+        a, b = (fast, served) if k % 2 else (served, fast)
+        pairs = [
+            (r.odometry(), r.true_pose(), r.sonar(), r.landmarks(), r.laser_scan()) for r in (a, b)
+        ]
+        (odo1, true1, son1, marks1, scan1), (odo2, true2, son2, marks2, scan2) = pairs
+        assert np.array_equal(odo1, odo2) and np.array_equal(true1, true2)
+        assert son1 == son2 and all(type(v) is float for v in son1 + son2)
+        assert marks1 == marks2
+        seen += len(marks1)
+        for name in ("points", "ranges", "angles", "rows"):
+            assert np.array_equal(getattr(scan1, name), getattr(scan2, name)), name
+    assert seen > 0  # the marks were compared while some were in view
 
 
 def test_odometry_move_to_and_true_pose(sim: SimSession) -> None:

@@ -338,6 +338,42 @@ def test_laser_table_is_the_rows_in_numpy():
         assert not a[k:].any()  # padding at the back
 
 
+def _table_by_the_whole_scan(w, cfg, rng):
+    """The laser table as the specification reads: noise on every beam, then both filters."""
+    r = S.laser_ranges(w, rng, cfg)
+    mm = np.rint(r * 1000.0)
+    a = S.laser_angles()
+    ok = (a >= cfg.min_angle) & (a <= cfg.max_angle)
+    ok &= (mm >= cfg.min_length_mm) & (mm <= cfg.max_length_mm)
+    T = np.zeros((S.N_BEAMS, 4))
+    k = int(ok.sum())
+    T[:k, 0], T[:k, 1] = mm[ok], a[ok]
+    T[:k, 2] = np.rint(mm[ok] * np.cos(a[ok]))
+    T[:k, 3] = np.rint(mm[ok] * np.sin(a[ok]))
+    return T, k
+
+
+def test_laser_table_count_works_on_the_opening_angle_only():
+    """The table (worked out on the beams of the opening angle alone) is the one of the whole
+    scan, noise and all (every beam keeps its own draw), and ``k`` counts its passing rows."""
+    w = World("office", seed=2)
+    nao = SimNao(w, rng=np.random.default_rng(1))
+    narrow = S.LaserConfig(min_angle=-0.4, max_angle=1.1, min_length_mm=300, max_length_mm=2500)
+    for cfg in (S.LaserConfig(), S.LaserConfig.paper(), narrow):
+        for seed in range(3):
+            nao.move(0.1, 0.0, 0.3)
+            nao.step(0.4)
+            T, k = S.laser_table_count(w, cfg, np.random.default_rng(seed))
+            ref, k_ref = _table_by_the_whole_scan(w, cfg, np.random.default_rng(seed))
+            assert k == k_ref == int(np.count_nonzero(T[:, 0])) and 0 < k < S.N_BEAMS
+            assert np.array_equal(T, ref)
+            # the next draw of the generator is the same: all N_BEAMS normals were drawn
+            g1, g2 = np.random.default_rng(seed), np.random.default_rng(seed)
+            S.laser_table_count(w, cfg, g1)
+            S.laser_ranges(w, g2, cfg)
+            assert g1.standard_normal() == g2.standard_normal()
+
+
 def test_sonar_echoes_first_is_sonar_and_further_are_each_objects_nearest_point():
     w = World("office", seed=1)
     nao = SimNao(w)

@@ -167,6 +167,8 @@ class SimBackend:
         self._laser = np.zeros((_sensors.N_BEAMS, 4))  # Device/Laser/Value, as a table
         self._laser.flags.writeable = False
         self._laser_rows: list[list] | None = None  # its row list, built when asked
+        #: how many rows of the current table passed the filters (they come first)
+        self.laser_count = 0
         #: how many scans have been cast: a new number means new rows (the server's cache key)
         self.laser_frame = 0
         self.subscribers: dict[str, Subscriber] = {}
@@ -201,13 +203,14 @@ class SimBackend:
         while remaining > 1e-12:
             # Control-step chunks only when something must look in between (a monitor such as
             # ALNavigation's, or a landmark signal); else one SimNao.step (it ticks itself).
-            fine = self._monitors or self._event_sources()
+            fine = bool(self._monitors) or self._event_sources()
             h = min(ctl if fine else 1.0, remaining)
             with self.lock:
                 self.nao.step(h)
                 for mon in list(self._monitors):
                     mon()
-                self._refresh_event_sources()
+                if fine:  # else no device has a listener (stepping the walk adds none)
+                    self._refresh_event_sources()
                 self.changed.notify_all()
             remaining -= h
             self.dispatch()
@@ -392,7 +395,9 @@ class SimBackend:
         get is built from it only when one asks (:meth:`laser_rows`)."""
         with self.lock:
             if self.laser_on and self._due("laser", self.rates.laser):
-                table = self.sensors.laser_table(self.world, self.laser_config, self.rng_laser)
+                table, self.laser_count = self.sensors.laser_table_count(
+                    self.world, self.laser_config, self.rng_laser
+                )
                 table.flags.writeable = False
                 self._laser = table
                 self._laser_rows = None

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 __all__ = [
     "LASER_KEY",
     "SONAR_LEFT_KEY",
@@ -31,6 +33,7 @@ SONAR_EVENTS = (
 )
 
 
+@lru_cache(maxsize=8)
 def sonar_keys(side: str) -> tuple[str, ...]:
     """The echo keys of one sonar, nearest first: ``.../US/{side}/Sensor/Value``, then
     ``Value1`` ... ``Value9`` (the "Sonars" robot page, "Access echos value")."""

@@ -16,8 +16,19 @@ class NaoTeachSim(Service):
     """Simulation only (no such module on a robot): ground truth and the clock."""
 
     NAME = "NaoTeachSim"
-    #: methods that return what libqi cannot send; ``nao-teach serve`` does not register them
-    IN_PROCESS_ONLY = frozenset({"getLaserArray"})
+    #: methods that return what libqi cannot send, or skip the NAOqi layouts for a caller in
+    #: the same process (:class:`nao_teach.robot.Robot`); ``nao-teach serve`` does not register
+    #: them. Each gives the numbers of its NAOqi call, without the argument parsing or copies.
+    IN_PROCESS_ONLY = frozenset(
+        {
+            "getLaserArray",
+            "getLaserScan",
+            "getOdometry",
+            "getSonarPair",
+            "getLandmarkValue",
+            "getTruePoseArray",
+        }
+    )
 
     def getTruePose(self, *args: Any) -> list[float]:  # noqa: N802
         """``[x, y, theta]`` of the robot in W (the truth, not the odometry)."""
@@ -76,6 +87,36 @@ class NaoTeachSim(Service):
         """
         parse_args(self._call("getLaserArray"), args, [])
         return self._b.laser_table()
+
+    # -- in process only (IN_PROCESS_ONLY): the same numbers as the NAOqi calls named -------
+
+    def getLaserScan(self) -> tuple[np.ndarray, int]:  # noqa: N802
+        """In process only: ``(table, k)``, :meth:`getLaserArray`'s read-only (N, 4) table and
+        the number of its rows that passed the filters (the first ``k``; the rest are zero)."""
+        b = self._b
+        with b.lock:
+            return b.laser_table(), b.laser_count
+
+    def getOdometry(self) -> np.ndarray:  # noqa: N802
+        """In process only: ``ALMotion.getRobotPosition(True)`` as a new (3,) array."""
+        with self._b.lock:
+            return self._b.nao.odometry()
+
+    def getTruePoseArray(self) -> np.ndarray:  # noqa: N802
+        """In process only: :meth:`getTruePose` as a new (3,) array."""
+        with self._b.lock:
+            return self._b.world.true_pose()
+
+    def getSonarPair(self) -> tuple[float, float]:  # noqa: N802
+        """In process only: ``ALMemory.getData`` of the left and right sonar ``Sensor/Value``
+        keys [m] (refreshed as those calls refresh them while ALSonar is subscribed)."""
+        left, right = self._b.sonar_values()
+        return float(left), float(right)
+
+    def getLandmarkValue(self) -> list:  # noqa: N802
+        """In process only: ``ALMemory.getData("LandmarkDetected")`` itself, not a copy (the
+        caller must not edit it)."""
+        return self._b.landmark_value()
 
     def step(self, *args: Any) -> float:
         """``step(dt)``: advance simulated time by ``dt`` s now; returns the new time."""
