@@ -26,7 +26,7 @@ from enum import Enum
 
 import numpy as np
 
-from nao_teach.geometry import wrap_angle
+from nao_teach.geometry import wrap_angle_scalar
 
 __all__ = [
     "avoid",
@@ -243,10 +243,10 @@ class StopAndTurn:
         self._turn_sign = 1.0
         self._turned = 0.0
         self._last_theta = 0.0
-        self._start_xy = np.zeros(2)
+        self._start_xy = (0.0, 0.0)
         self._side: float | None = None  # turn sign of the current avoidance episode
         self._walked = 0.0  # odometry path length since the last trigger [m]
-        self._prev_xy: np.ndarray | None = None
+        self._prev_xy: tuple[float, float] | None = None
 
     @property
     def active(self) -> bool:
@@ -277,10 +277,12 @@ class StopAndTurn:
     ) -> tuple[float, float, float] | None:
         """One control period; see the class docstring."""
         c = self.config
-        X = np.asarray(X_odo, dtype=float)
+        # plain floats: a handful of scalars every control period (np.hypot kept for its numbers)
+        x, y, th = np.asarray(X_odo, dtype=float).tolist()[:3]
         if self._prev_xy is not None:
-            self._walked += float(np.hypot(*(X[:2] - self._prev_xy)))
-        self._prev_xy = X[:2].copy()
+            px, py = self._prev_xy
+            self._walked += float(np.hypot(x - px, y - py))
+        self._prev_xy = (x, y)
         if self._side is not None and self._walked >= (c.side_memory or 0.0):
             self._side = None  # walked far enough without a trigger: the episode is over
         if self.state is AvoidState.IDLE or self.state is AvoidState.CLEAR:
@@ -296,13 +298,13 @@ class StopAndTurn:
                 self._walked = 0.0
                 self.state = AvoidState.TURN
                 self._turned = 0.0
-                self._last_theta = float(X[2])
+                self._last_theta = th
                 self.triggers += 1
                 self.total_triggers += 1
                 return (0.0, 0.0, self._turn_sign * c.turn_rate)
         if self.state is AvoidState.TURN:
-            self._turned += abs(float(wrap_angle(X[2] - self._last_theta)))
-            self._last_theta = float(X[2])
+            self._turned += abs(wrap_angle_scalar(th - self._last_theta))
+            self._last_theta = th
             m = c.clear_margin
             clear = not self.blocked(sonar_left - m, sonar_right - m)
             # min_turn: stop turning once clear, not only after the whole turn_angle.
@@ -317,9 +319,10 @@ class StopAndTurn:
                 self.total_triggers += 1
                 return (0.0, 0.0, self._turn_sign * c.turn_rate)
             self.state = AvoidState.CLEAR
-            self._start_xy = X[:2].copy()
+            self._start_xy = (x, y)
         if self.state is AvoidState.CLEAR:
-            if np.hypot(*(X[:2] - self._start_xy)) < c.clear_distance:
+            sx, sy = self._start_xy
+            if np.hypot(x - sx, y - sy) < c.clear_distance:
                 return (c.forward, 0.0, 0.0)
             self.state = AvoidState.IDLE
             self.triggers = 0

@@ -239,6 +239,9 @@ class PIConfig:
                     f"PIConfig: {name} must be finite, got {name}={getattr(self, name)}"
                 )
         _check_limits("PIConfig", self.u_min, self.u_max)
+        # Checked here once: a controller on floats may skip pi_step's checks of the settings.
+        scalars = _all_scalars(self.kp, self.u0, self.u_min, self.u_max)
+        object.__setattr__(self, "_scalar", scalars)
 
 
 @dataclass
@@ -274,6 +277,12 @@ class PIController:
                 s = prev  # conditional integration around the plugged-in law
             self.integral = s
             return float(np.clip(u, lo, hi))
+        if type(e) is float and type(self.integral) is float and getattr(c, "_scalar", False):
+            # pi_step on floats with settings PIConfig has checked: its float law directly
+            u, self.integral = _pi_step_scalar(
+                e, self.integral, c.kp, c.Ti, c.T, c.eps, c.u0, c.u_min, c.u_max, c.anti_windup
+            )
+            return u
         u, self.integral = pi_step(
             e,
             self.integral,

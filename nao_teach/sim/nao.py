@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 
 from nao_teach.checks import is_finite_real as _is_num
 from nao_teach.checks import real as _real
-from nao_teach.geometry import compose, wrap_angle
+from nao_teach.geometry import compose, wrap_angle, wrap_angle_scalar
 
 from .world import World
 
@@ -161,7 +161,10 @@ class SimNao:
 
         Non-blocking, as ``ALMotion.move``; cancels a ``move_to``. All zeros stops.
         """
-        v = _finite3("SimNao.move", vx, vy, wz)
+        if type(vx) is type(vy) is type(wz) is float and math.isfinite(vx + vy + wz):
+            v: Any = (vx, vy, wz)  # plain finite floats (each control period): no array
+        else:
+            v = _finite3("SimNao.move", vx, vy, wz)
         self._target = None
         self._reached = False
         self._v_cmd = self.limits.clamp(v)
@@ -272,7 +275,7 @@ class SimNao:
             )
             x, y, th = self._odo.tolist()
             c, s = math.cos(th), math.sin(th)
-            th = float(wrap_angle(th + dth))
+            th = wrap_angle_scalar(th + dth)
             self._odo = np.array([x + c * dx - s * dy, y + s * dx + c * dy, th])
             # Truth: the walking-error model.
             walking = math.hypot(vx_c, vy_c)

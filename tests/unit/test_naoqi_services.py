@@ -192,6 +192,32 @@ def test_move_config_slows_the_walk(s: SimSession) -> None:
         m.moveTo(0.2, 0.0, 0.0, [["Speed", 0.5]])
 
 
+def test_move_without_move_config_walks_at_the_default_gait(s: SimSession) -> None:
+    """move() without a moveConfig takes the default gait's limits (worked out once), also
+    after a call with a moveConfig changed them."""
+    from nao_teach.naoqi.services.gait import gait_config, gait_limits
+
+    m, b = s.service("ALMotion"), s.backend
+    default = gait_limits(b.base_limits, gait_config("ALMotion.move", [], frequency_key=True))
+    m.move(0.05, 0.0, 0.0)
+    assert b.nao.limits == default
+    m.move(0.05, 0.0, 0.0, [["MaxStepX", 0.02]])
+    assert b.nao.limits.max_vx == pytest.approx(default.max_vx / 2)
+    m.move(0.05, 0.0, 0.0)
+    assert b.nao.limits == default
+
+
+def test_call_arguments_of_exact_types_are_checked_too(s: SimSession) -> None:
+    """Floats and strings take parse_args' shortcut; a non-finite float is still refused."""
+    m, mem = s.service("ALMotion"), s.service("ALMemory")
+    for bad in (float("nan"), float("inf"), -float("inf")):
+        with pytest.raises(NAOqiError, match="ALMotion.move: argument 'y' must be finite"):
+            m.move(0.05, bad, 0.0)
+    with pytest.raises(NAOqiError, match="ALMemory.getData: argument 'key' must be a string"):
+        mem.getData(1.5)
+    assert isinstance(mem.getData("robotPosture"), str)
+
+
 def test_wrong_motion_calls_name_the_call(s: SimSession) -> None:
     m = s.service("ALMotion")
     with pytest.raises(NAOqiError, match=r"ALMotion.moveTo: takes \(x, y, theta\)"):

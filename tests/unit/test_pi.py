@@ -279,3 +279,23 @@ def test_pi_step_on_floats_gives_the_array_paths_numbers_exactly():
         ua, sa = pi_step(np.array([e]), np.array([s]), **kw, **lim)
         assert (u, s_new) == (float(ua[0]), float(sa[0]))
         assert isinstance(u, float) and isinstance(s_new, float)
+
+
+def test_controller_on_floats_is_pi_step_exactly():
+    """PIController.step on floats skips pi_step's checks of settings PIConfig has already
+    checked: the same numbers, bit for bit, saturated or not; arrays still go through pi_step."""
+    rng = np.random.default_rng(8)
+    for anti_windup in (False, True):
+        cfg = PIConfig(kp=0.8, eps=0.02, u0=0.0, u_min=-0.05, u_max=0.1, anti_windup=anti_windup)
+        c, s = PIController(cfg), 0.0
+        for e in rng.normal(0.0, 0.3, 200).tolist():
+            u_ref, s = pi_step(e, s, 0.8, 5.5, 0.1, 0.02, 0.0, **_limits(cfg))
+            assert c.step(e) == u_ref and c.integral == s
+    with pytest.raises(ValueError, match="finite"):
+        PIController(PIConfig()).step(float("nan"))
+    vec = PIController(PIConfig(u0=np.array([0.1, 0.0]), eps=0.5))
+    assert vec.step(np.array([0.1, 0.2])).tolist() == [0.1, 0.0]
+
+
+def _limits(cfg: PIConfig) -> dict:
+    return dict(u_min=cfg.u_min, u_max=cfg.u_max, anti_windup=cfg.anti_windup)

@@ -68,11 +68,21 @@ def parse_args(call: str, args: Sequence[Any], *overloads: Sequence[tuple[str, s
     NAOqiError
         naming ``call`` on a wrong count or type, or a non-finite number.
     """
+    n = len(args)
     for spec in overloads:
-        if len(spec) != len(args):
+        if len(spec) != n:
             continue
         out = []
         for (name, kind), v in zip(spec, args, strict=True):
+            # Every service call passes here: the common exact types take a shortcut to the
+            # value the general rule gives them (a finite float itself, a str itself).
+            t = type(v)
+            if t is float and kind == "float" and v - v == 0.0:  # v - v is nan for nan, ±inf
+                out.append(v)
+                continue
+            if t is str and kind == "str":
+                out.append(v)
+                continue
             ok, conv, what = _KINDS[kind]
             if not ok(v):
                 raise NAOqiError(

@@ -175,14 +175,23 @@ class ALMotion(DeprecatedWalk, Service):
         self._walk(call, [[*gait, ["Frequency", f]]], lambda nao: nao.move_toward(x, y, t))
 
     def _walk(self, call: str, cfg: list, start: Any) -> None:
-        gait = gait_config(call, cfg[0] if cfg else [], frequency_key=True)
+        gait = gait_config(call, cfg[0], frequency_key=True) if cfg else None
         b = self._b
         with b.lock:
             if not b.awake:
                 return  # walk protection: a resting robot does not walk (no error)
-            b.nao.limits = gait_limits(b.base_limits, gait)
+            b.nao.limits = gait_limits(b.base_limits, gait) if cfg else self._default_limits()
             start(b.nao)
             b.posture = "Stand"
+
+    def _default_limits(self) -> Any:
+        """The walk limits of the default moveConfig (``[]``), worked out once per base."""
+        base = self._b.base_limits
+        memo = getattr(self, "_default_memo", None)
+        if memo is None or memo[0] is not base:
+            gait = gait_config(self._call("move"), [], frequency_key=True)
+            memo = self._default_memo = (base, gait_limits(base, gait))
+        return memo[1]
 
     def stopMove(self, *args: Any) -> bool:  # noqa: N802
         """Stop the walk on the next double support; True."""
