@@ -262,11 +262,16 @@ class Robot:
         Each component is clamped to ``speed_cap`` x NAO's top speed; returns the velocity sent.
         """
         cap = self.speed_cap
+        if type(vx) is type(vy) is type(wz) is float and math.isfinite(vx + vy + wz):
+            given: tuple[float, ...] = (vx, vy, wz)  # the controllers' plain finite floats
+        else:
+            given = (
+                _finite("move", "vx", vx),
+                _finite("move", "vy", vy),
+                _finite("move", "wz", wz),
+            )
         # plain floats (three scalars: numpy's per-call cost would dominate), clipped as np.clip
-        v = [
-            min(max(_finite("move", n, a), -m * cap), m * cap)
-            for n, a, m in zip(("vx", "vy", "wz"), (vx, vy, wz), _MAX_SPEED, strict=True)
-        ]
+        v = [min(max(a, -m * cap), m * cap) for a, m in zip(given, _MAX_SPEED, strict=True)]
         self._motion("ALMotion", "move", *v)
         return np.array(v)
 

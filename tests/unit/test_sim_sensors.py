@@ -258,6 +258,25 @@ def test_landmark_detected_value_layout():
     assert S.landmark_detected_value(w) == []
 
 
+def _plain(v) -> bool:
+    """Only what libqi sends as it is: lists, ints, floats, str (no numpy, no tuples)."""
+    if type(v) is list:
+        return all(_plain(x) for x in v)
+    return type(v) in (int, float, str)
+
+
+def test_landmark_detected_value_is_plain_python():
+    """The simulator stores and serves the value as it is (no to_plain pass): plain Python."""
+    w = World("aisl_lab")
+    cam = S.CameraModel(height=np.float64(0.5), max_range=np.float64(3.0))
+    for layout in ("1.14", "2.x"):
+        for rng in (None, np.random.default_rng(2)):
+            v = S.landmark_detected_value(
+                w, cam, np.float64(3.25), rng, X_WR=np.array([0.1, 0.0, 0.05]), layout=layout
+            )
+            assert len(v[1]) == 2 and _plain(v), v
+
+
 def test_detection_noise_and_determinism():
     w = World("aisl_lab")
     a = S.landmark_detections(w, None, np.random.default_rng(1))

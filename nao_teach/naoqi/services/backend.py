@@ -38,7 +38,7 @@ import numpy as np
 
 from nao_teach.checks import finite_real
 
-from .errors import NAOqiError, to_plain
+from .errors import NAOqiError
 from .events import Subscriber
 from .joints import JOINTS
 from .keys import (
@@ -488,15 +488,14 @@ class SimBackend:
         """
         with self.lock:
             if self.landmark_subscribers and self._due("camera", self.rates.camera):
-                value = to_plain(
-                    self.sensors.landmark_detected_value(
-                        self.world,
-                        self.camera,
-                        self.time,
-                        self.rng_camera,
-                        X_WR=self.nao.odometry(),
-                        layout=self.profile.landmark_layout,
-                    )
+                # plain lists, ints, floats and str already (what libqi sends): no to_plain
+                value = self.sensors.landmark_detected_value(
+                    self.world,
+                    self.camera,
+                    self.time,
+                    self.rng_camera,
+                    X_WR=self.nao.odometry(),
+                    layout=self.profile.landmark_layout,
                 )
                 if value:
                     self.raise_event(LANDMARK_KEY, value)
