@@ -22,7 +22,7 @@ import numpy as np
 from nao_teach.control.avoidance import StopAndTurn, side_ranges, side_veto
 from nao_teach.control.pi import PathFollower
 from nao_teach.control.planner import VFHPlanner
-from nao_teach.geometry import Polyline, between, compose, wrap_angle
+from nao_teach.geometry import Polyline, between, compose, inverse, wrap_angle
 
 from .config import MissionConfig
 from .models import odometry_noise, open_loop_plan, reference_path
@@ -169,6 +169,11 @@ class MissionRun:
         robot.landmarks()
         self.start = np.asarray(self.scen.start, dtype=float)
         self.odo0 = self.odo_prev = robot.odometry()
+        self._odo0_inv = inverse(self.odo0)  # between(odo0, X) = compose(inverse(odo0), X)
+        # the settings read every period, looked up once (MissionConfig is frozen)
+        self._controller, self._avoidance = cfg.controller, cfg.avoidance
+        self._goal_tolerance, self._period = cfg.goal_tolerance, cfg.period
+        self._side_security = cfg.reflex.side_security
         cov0 = np.diag(np.square(cfg.pose_sigma0))
         self.slam = _filter(self.start, cov0, steps, cfg, robot.mark_size)
         self.wall_dirs = wall_directions_of(self.scen, cfg)
@@ -248,7 +253,7 @@ class MissionRun:
         log["t"].append(self._now() - self.t0)
         log["est"].append(self.slam.pose)
         log["cov"].append(self.slam.pose_cov)
-        log["odo"].append(compose(self.start, between(self.odo0, self.odo_prev)))
+        log["odo"].append(compose(self.start, compose(self._odo0_inv, self.odo_prev)))
         if self.sim is not None:
             log["truth"].append(self.robot.true_pose())
         if self.record_scans:
@@ -260,7 +265,7 @@ class MissionRun:
         X_est = self.slam.pose
         left, right = reading.sonar
         self.min_clear = min(self.min_clear, left, right)
-        if self.cfg.controller == "open_loop":
+        if self._controller == "open_loop":
             cmd = self.plan.next()
             if cmd is None:
                 return self._end("goal", "open-loop plan finished (the goal, by the clock)")
@@ -268,14 +273,14 @@ class MissionRun:
         else:
             goal_d = float(np.hypot(*(X_est[:2] - self.line.end)))
             err = self.follower.errors(X_est)  # one projection per period, for both uses
-            if goal_d <= self.cfg.goal_tolerance or (err.along <= 0.0 and goal_d < 0.1):
-                t = self.k * self.cfg.period
+            if goal_d <= self._goal_tolerance or (err.along <= 0.0 and goal_d < 0.1):
+                t = self.k * self._period
                 msg = f"goal reached (estimate {goal_d:.3f} m from it) after {t:.1f} s"
                 return self._end("goal", msg)
             cmd = self.follower.control(err)
-        if self.cfg.avoidance == "reflex":
+        if self._avoidance == "reflex":
             return self._reflex(cmd, reading, per, X_est)
-        if self.cfg.avoidance == "vfh" and self.cfg.controller == "pi":
+        if self._avoidance == "vfh" and self._controller == "pi":
             return self._vfh(cmd, per, X_est, err)
         return cmd
 
@@ -292,9 +297,9 @@ class MissionRun:
         if rc is not None:
             self.follower.reset()
             return rc
-        if self.cfg.reflex.side_security is not None and len(per.points):
+        if self._side_security is not None and len(per.points):
             # Beyond the paper: the laser watches the sides the sonar cones miss.
-            return side_veto(cmd, *side_ranges(per.points), self.cfg.reflex.side_security)
+            return side_veto(cmd, *side_ranges(per.points), self._side_security)
         return cmd
 
     def _vfh(self, cmd: tuple, per, X_est: Array, err) -> tuple:
@@ -328,7 +333,7 @@ class MissionRun:
     def act(self, cmd: tuple) -> None:
         """Send the command and let one period pass."""
         self.log["cmd"][-1] = np.asarray(self.robot.move(*cmd), dtype=float)
-        self.session.sleep(self.cfg.period)
+        self.session.sleep(self._period)
 
     def _end(self, status: str, message: str) -> None:
         self.status, self.message, self.done = status, message, True
