@@ -480,23 +480,26 @@ def landmark_detections(
     if idx.size == 0:
         return []
     g = world.geometry()
-    T = ray_hits(X[:2], X[2] + alpha[idx], g.segments, g.circles)  # (c, P) every hit
-    prim_lm, prim_h = g.landmark_ids, g.heights
+    ang = X[2] + alpha[idx]  # the centre rays, as ray_hits would turn them into directions
+    dxs, dys = np.cos(ang).tolist(), np.sin(ang).tolist()
+    ox, oy = X[:2].tolist()
+    prim_lm, prim_h = g.ray_terms[2:]
     out = []
     for row, j in enumerate(idx.tolist()):
         lm = sc.landmarks[j]
-        t_row = T[row]
-        own = prim_lm == lm.id
-        t_self = float(np.min(t_row[own])) if own.any() else math.inf
+        t_row = _centre_ray_hits(g, ox, oy, dxs[row], dys[row])
+        t_self = min([t for t, i in zip(t_row, prim_lm, strict=True) if i == lm.id] or [math.inf])
         if not math.isfinite(t_self):
             continue
         # Occluded when something nearer on the centre ray rises above the line of sight from
         # the camera to the landmark's mid-height (a low box does not hide a tall landmark).
-        front = (~own) & (t_row < t_self)
-        if front.any():
-            sight = cam.height + (lm.height / 2.0 - cam.height) * t_row[front] / float(d[j])
-            if np.any(prim_h[front] >= sight):
-                continue
+        k, dj = lm.height / 2.0 - cam.height, float(d[j])
+        if any(
+            h >= cam.height + k * t / dj
+            for t, i, h in zip(t_row, prim_lm, prim_h, strict=True)
+            if i != lm.id and t < t_self
+        ):
+            continue
         a, b, sx = float(alpha[j]), float(beta[j]), float(size[j])
         if rng is not None:
             n = rng.standard_normal(3)
@@ -506,6 +509,33 @@ def landmark_detections(
         out.append((float(d[j]), [[1, a, b, sx, sx, 0.0], [int(lm.id)]]))
     out.sort(key=lambda t: t[0])
     return [m for _, m in out]
+
+
+def _centre_ray_hits(g: Any, ox: float, oy: float, dx: float, dy: float) -> list[float]:
+    """:func:`nao_teach.geometry.ray_hits` of one ray (origin ``o``, unit direction ``d``) in
+    Python floats: the distance to every primitive of ``g`` (segments, then circles), ``inf``
+    where it misses. The same operations in the same order, so the same numbers (a test holds
+    them to ray_hits), without numpy's per-call cost on a (1, P) array."""
+    segs, circs = g.ray_terms[:2]
+    out = []
+    for x0, y0, ex, ey in segs:
+        ax, ay = x0 - ox, y0 - oy
+        den = dx * ey - dy * ex
+        if den == 0.0:  # parallel: numpy's inf/nan fail the tests below
+            out.append(math.inf)
+            continue
+        inv = 1.0 / den
+        t = (ax * ey - ay * ex) * inv
+        u = (ax * dy - ay * dx) * inv
+        out.append(t if t > 1e-9 and 0.0 <= u <= 1.0 else math.inf)
+    for cx, cy, r2 in circs:
+        ocx, ocy = ox - cx, oy - cy
+        b = dx * ocx + dy * ocy
+        c = ocx * ocx + ocy * ocy - r2
+        disc = b * b - c
+        t = -b - math.sqrt(disc) if disc >= 0.0 else math.nan  # nan: the line misses it
+        out.append(t if t > 1e-9 and c > 0.0 else math.inf)
+    return out
 
 
 def _landmark_arrays(sc: Any) -> tuple[Array, Array, Array]:

@@ -133,6 +133,18 @@ class Geometry:
         return out
 
     @cached_property
+    def ray_terms(self) -> tuple[list, list, list[int], list[float]]:
+        """The outlines as Python floats for one ray at a time (the camera's centre rays):
+        segments ``[(x0, y0, ex, ey), ...]`` (start point and ``end - start``), circles
+        ``[(cx, cy, r²), ...]``, then :attr:`landmark_ids` and :attr:`heights` as lists; the
+        numbers :func:`nao_teach.geometry.ray_hits` works with."""
+        s, c = self.segments.reshape(-1, 2, 2), self.circles.reshape(-1, 3)
+        e = s[:, 1] - s[:, 0]
+        segs = np.stack([s[:, 0, 0], s[:, 0, 1], e[:, 0], e[:, 1]], axis=1).tolist()
+        circs = np.stack([c[:, 0], c[:, 1], c[:, 2] ** 2], axis=1).tolist()
+        return segs, circs, self.landmark_ids.tolist(), self.heights.tolist()
+
+    @cached_property
     def heights(self) -> Array:
         """(m + k,) height of each primitive [m] (``seg_height`` then ``circ_height``)."""
         out = np.concatenate([self.seg_height, self.circ_height])

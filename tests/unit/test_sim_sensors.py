@@ -258,6 +258,36 @@ def test_landmark_detected_value_layout():
     assert S.landmark_detected_value(w) == []
 
 
+def test_centre_ray_hits_are_ray_hits_exactly():
+    """The camera's one-ray cast in floats gives geometry.ray_hits' numbers bit for bit: every
+    primitive of the shipped worlds and of a room with boxes and circles, from many poses, rays
+    through segment end points, along walls and tangent to circles included."""
+    from nao_teach.geometry import ray_hits
+
+    rng = np.random.default_rng(6)
+    room = _room(
+        landmarks=[_lm(1, 2.0, 0.5), _lm(2, 1.0, -1.0, 0.2)],
+        obstacles=[{"shape": "box", "center": [3.0, 1.0], "size": [0.4, 0.3], "angle": 0.4}],
+    )
+    worlds = [World(n) for n in scenario_names()] + [room]
+    for w in worlds:
+        g = w.geometry()
+        pts = np.concatenate([g.segments.reshape(-1, 2), g.circles[:, :2]])
+        for _ in range(40):
+            o = pts[rng.integers(len(pts))] + rng.normal(0.0, 1.0, 2)
+            aim = pts[rng.integers(len(pts), size=4)] - o  # rays through end points, centres
+            ang = np.concatenate([rng.uniform(-np.pi, np.pi, 4), np.arctan2(aim[:, 1], aim[:, 0])])
+            ang = np.concatenate([ang, [0.0, np.pi / 2, np.pi]])  # along axis-parallel walls
+            T = ray_hits(o, ang, g.segments, g.circles)
+            ox, oy = o.tolist()
+            for row, (dx, dy) in enumerate(
+                zip(np.cos(ang).tolist(), np.sin(ang).tolist(), strict=True)
+            ):
+                got = S._centre_ray_hits(g, ox, oy, dx, dy)
+                assert got == T[row].tolist(), (w.scenario.name, o, ang[row])
+        assert np.isfinite(T).any()  # hits were compared, not only misses
+
+
 def _plain(v) -> bool:
     """Only what libqi sends as it is: lists, ints, floats, str (no numpy, no tuples)."""
     if type(v) is list:
