@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from nao_teach import hardware as hw
-from nao_teach.geometry import RayFan, ray_hits, wrap_angle
+from nao_teach.geometry import RayFan, ray_hits, wrap_angle_scalar
 
 from .world import World
 
@@ -465,27 +465,30 @@ def landmark_detections(
     if not sc.landmarks:
         return []
     X = world.true_pose()
+    ox, oy, th = X.tolist()
     centers, half_diam, half_h = world.static_memo("landmark_arrays", lambda: _landmark_arrays(sc))
+    # the transcendental functions on the arrays, the rest on the few landmarks' floats
     rel = centers - X[:2]
-    d = np.hypot(rel[:, 0], rel[:, 1])
-    alpha = wrap_angle(np.arctan2(rel[:, 1], rel[:, 0]) - X[2])
-    size = 2.0 * np.arctan2(half_diam, d)
-    beta = np.arctan2(cam.height - half_h, d)
-    cand = (
-        (d <= cam.max_range)
-        & (np.abs(alpha) + size / 2 <= cam.hfov / 2)
-        & (np.abs(beta) <= cam.vfov / 2)
-    )
-    idx = np.flatnonzero(cand)
-    if idx.size == 0:
+    dist = np.hypot(rel[:, 0], rel[:, 1])
+    bearing = np.arctan2(rel[:, 1], rel[:, 0]).tolist()
+    size = (2.0 * np.arctan2(half_diam, dist)).tolist()
+    beta = np.arctan2(cam.height - half_h, dist).tolist()
+    d = dist.tolist()
+    idx, alpha = [], []
+    for j, dj in enumerate(d):
+        a = wrap_angle_scalar(bearing[j] - th)
+        seen = abs(a) + size[j] / 2 <= cam.hfov / 2 and abs(beta[j]) <= cam.vfov / 2
+        if dj <= cam.max_range and seen:
+            idx.append(j)
+            alpha.append(a)
+    if not idx:
         return []
     g = world.geometry()
-    ang = X[2] + alpha[idx]  # the centre rays, as ray_hits would turn them into directions
+    ang = np.array([th + a for a in alpha])  # the centre rays, as ray_hits turns them
     dxs, dys = np.cos(ang).tolist(), np.sin(ang).tolist()
-    ox, oy = X[:2].tolist()
     prim_lm, prim_h = g.ray_terms[2:]
     out = []
-    for row, j in enumerate(idx.tolist()):
+    for row, j in enumerate(idx):
         lm = sc.landmarks[j]
         t_row = _centre_ray_hits(g, ox, oy, dxs[row], dys[row])
         t_self = min([t for t, i in zip(t_row, prim_lm, strict=True) if i == lm.id] or [math.inf])
@@ -493,20 +496,20 @@ def landmark_detections(
             continue
         # Occluded when something nearer on the centre ray rises above the line of sight from
         # the camera to the landmark's mid-height (a low box does not hide a tall landmark).
-        k, dj = lm.height / 2.0 - cam.height, float(d[j])
+        k, dj = lm.height / 2.0 - cam.height, d[j]
         if any(
             h >= cam.height + k * t / dj
             for t, i, h in zip(t_row, prim_lm, prim_h, strict=True)
             if i != lm.id and t < t_self
         ):
             continue
-        a, b, sx = float(alpha[j]), float(beta[j]), float(size[j])
+        a, b, sx = alpha[row], beta[j], size[j]
         if rng is not None:
             n = rng.standard_normal(3)
             a += cam.angle_noise * float(n[0])
             b += cam.angle_noise * float(n[1])
             sx *= 1.0 + cam.size_noise * float(n[2])
-        out.append((float(d[j]), [[1, a, b, sx, sx, 0.0], [int(lm.id)]]))
+        out.append((d[j], [[1, a, b, sx, sx, 0.0], [int(lm.id)]]))
     out.sort(key=lambda t: t[0])
     return [m for _, m in out]
 

@@ -288,6 +288,67 @@ def test_centre_ray_hits_are_ray_hits_exactly():
         assert np.isfinite(T).any()  # hits were compared, not only misses
 
 
+def _detections_by_arrays(world, cam, rng):
+    """landmark_detections as first written, on numpy arrays and geometry.ray_hits (the
+    reference the float version is held to)."""
+    from nao_teach.geometry import ray_hits, wrap_angle
+
+    sc, X, g = world.scenario, world.true_pose(), world.geometry()
+    centers = np.array([lm.shape.center for lm in sc.landmarks], dtype=float).reshape(-1, 2)
+    half_diam = np.array([lm.shape.diameter for lm in sc.landmarks], dtype=float) / 2.0
+    half_h = np.array([lm.height for lm in sc.landmarks], dtype=float) / 2.0
+    rel = centers - X[:2]
+    d = np.hypot(rel[:, 0], rel[:, 1])
+    alpha = wrap_angle(np.arctan2(rel[:, 1], rel[:, 0]) - X[2])
+    size = 2.0 * np.arctan2(half_diam, d)
+    beta = np.arctan2(cam.height - half_h, d)
+    cand = (d <= cam.max_range) & (np.abs(alpha) + size / 2 <= cam.hfov / 2)
+    idx = np.flatnonzero(cand & (np.abs(beta) <= cam.vfov / 2))
+    if idx.size == 0:
+        return []
+    T = ray_hits(X[:2], X[2] + alpha[idx], g.segments, g.circles)
+    out = []
+    for row, j in enumerate(idx.tolist()):
+        lm, t_row = sc.landmarks[j], T[row]
+        own = g.landmark_ids == lm.id
+        t_self = float(np.min(t_row[own])) if own.any() else math.inf
+        if not math.isfinite(t_self):
+            continue
+        front = (~own) & (t_row < t_self)
+        sight = cam.height + (lm.height / 2.0 - cam.height) * t_row[front] / float(d[j])
+        if np.any(g.heights[front] >= sight):
+            continue
+        a, b, sx = float(alpha[j]), float(beta[j]), float(size[j])
+        if rng is not None:
+            n = rng.standard_normal(3)
+            a += cam.angle_noise * float(n[0])
+            b += cam.angle_noise * float(n[1])
+            sx *= 1.0 + cam.size_noise * float(n[2])
+        out.append((float(d[j]), [[1, a, b, sx, sx, 0.0], [int(lm.id)]]))
+    out.sort(key=lambda t: t[0])
+    return [m for _, m in out]
+
+
+def test_landmark_detections_are_the_array_reference_exactly():
+    """Seen or hidden, and every number of each mark, as the numpy reference gives them, from
+    poses all over each shipped world (tall and low obstacles in front of landmarks)."""
+    rng = np.random.default_rng(9)
+    cams = (S.CameraModel(), S.CameraModel(height=0.2, max_range=5.0, hfov=1.2))
+    seen = 0
+    for name in scenario_names():
+        w = World(name)
+        g = w.geometry()
+        lo, hi = g.segments.reshape(-1, 2).min(axis=0), g.segments.reshape(-1, 2).max(axis=0)
+        for _ in range(60):
+            w.set_true_pose([*rng.uniform(lo, hi), rng.uniform(-np.pi, np.pi)])
+            for cam in cams:
+                seed = int(rng.integers(1000))
+                got = S.landmark_detections(w, cam, np.random.default_rng(seed))
+                assert got == _detections_by_arrays(w, cam, np.random.default_rng(seed))
+                seen += len(got)
+    assert seen > 50
+
+
 def _plain(v) -> bool:
     """Only what libqi sends as it is: lists, ints, floats, str (no numpy, no tuples)."""
     if type(v) is list:
