@@ -174,6 +174,7 @@ class MissionRun:
         self._controller, self._avoidance = cfg.controller, cfg.avoidance
         self._goal_tolerance, self._period = cfg.goal_tolerance, cfg.period
         self._side_security = cfg.reflex.side_security
+        self._goal_xy = tuple(self.line.end.tolist())
         cov0 = np.diag(np.square(cfg.pose_sigma0))
         self.slam = _filter(self.start, cov0, steps, cfg, robot.mark_size)
         self.wall_dirs = wall_directions_of(self.scen, cfg)
@@ -271,7 +272,9 @@ class MissionRun:
                 return self._end("goal", "open-loop plan finished (the goal, by the clock)")
             err = None
         else:
-            goal_d = float(np.hypot(*(X_est[:2] - self.line.end)))
+            x, y = X_est[:2].tolist()
+            gx, gy = self._goal_xy
+            goal_d = float(np.hypot(x - gx, y - gy))  # np.hypot: its numbers, on two floats
             err = self.follower.errors(X_est)  # one projection per period, for both uses
             if goal_d <= self._goal_tolerance or (err.along <= 0.0 and goal_d < 0.1):
                 t = self.k * self._period

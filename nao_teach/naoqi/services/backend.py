@@ -217,10 +217,14 @@ class SimBackend:
 
     def _event_sources(self) -> bool:
         """True when a subscribed device has a listener for its events (it must publish)."""
-        return bool(
-            (self.landmark_subscribers and self.listened(LANDMARK_KEY))
-            or (self.sonar_subscribers and any(self.listened(k) for k in SONAR_EVENTS))
-        )
+        # (a loop, not any() over a generator: this runs at every advance)
+        if self.landmark_subscribers and self.listened(LANDMARK_KEY):
+            return True
+        if self.sonar_subscribers:
+            for k in SONAR_EVENTS:
+                if self.listened(k):
+                    return True
+        return False
 
     def _refresh_event_sources(self) -> None:
         # Extractors publish by themselves while subscribed; a listener needs them pushed.
