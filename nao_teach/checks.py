@@ -45,7 +45,7 @@ def real(v: Any) -> float | None:
     large for a float becomes ±inf, so it fails the finiteness checks instead of raising
     ``OverflowError``.
     """
-    if type(v) is float:  # the common case, first: the ABC check below costs more than this
+    if type(v) is float:  # the common case first: no isinstance walk through the ABCs
         return v
     if isinstance(v, np.ndarray) and v.ndim == 0 and v.dtype.kind in "iuf":
         v = v.item()
