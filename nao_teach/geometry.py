@@ -121,6 +121,10 @@ def compose(X_AB: ArrayLike, X_BC: ArrayLike) -> Array:
     """
     a = np.asarray(X_AB, dtype=float)
     b = np.asarray(X_BC, dtype=float)
+    if a.ndim == b.ndim == 1:  # the same operations on Python floats (numpy's cos and sin)
+        (ax, ay, at), (bx, by, bt) = a.tolist()[:3], b.tolist()[:3]
+        c, s = float(np.cos(at)), float(np.sin(at))
+        return np.array([ax + c * bx - s * by, ay + s * bx + c * by, wrap_angle_scalar(at + bt)])
     c, s = np.cos(a[2]), np.sin(a[2])
     return np.array(
         [a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], float(wrap_angle(a[2] + b[2]))]
@@ -130,6 +134,10 @@ def compose(X_AB: ArrayLike, X_BC: ArrayLike) -> Array:
 def inverse(X_AB: ArrayLike) -> Array:
     """Inverse pose ``X_BA`` of ``X_AB`` (3,)."""
     a = np.asarray(X_AB, dtype=float)
+    if a.ndim == 1:  # as in compose
+        ax, ay, at = a.tolist()[:3]
+        c, s = float(np.cos(at)), float(np.sin(at))
+        return np.array([-c * ax - s * ay, s * ax - c * ay, wrap_angle_scalar(-at)])
     c, s = np.cos(a[2]), np.sin(a[2])
     return np.array([-c * a[0] - s * a[1], s * a[0] - c * a[1], float(wrap_angle(-a[2]))])
 
