@@ -518,6 +518,13 @@ class Polyline:
         self.length = float(np.sum(self.seg_len))
         self._len2 = self.seg_len**2
         self._psi = np.arctan2(self.d[:, 1], self.d[:, 0])
+        #: per kept segment (ax, ay, dx, dy, len², s0, len) as floats, for project's few-segment
+        #: path (a mission's reference path, projected every control period)
+        self._segs = (
+            np.column_stack([self.a, self.d, self._len2, self.s0, self.seg_len]).tolist()
+            if len(self.seg_len) <= 16
+            else None
+        )
 
     @property
     def end(self) -> Array:
@@ -555,6 +562,10 @@ class Polyline:
         distance : ``‖p − foot‖`` [m]
         """
         q = np.asarray(p, dtype=float)[:2]
+        if self._segs is not None and q.shape == (2,):
+            qx, qy = q.tolist()
+            if math.isfinite(qx + qy + s_min):  # one finite point: in Python floats
+                return self._project_floats(qx, qy, float(s_min))
         t = np.clip(np.einsum("ij,ij->i", q - self.a, self.d) / self._len2, 0.0, 1.0)
         s_proj = self.s0 + t * self.seg_len
         s_proj = np.maximum(s_proj, np.minimum(s_min, self.s0 + self.seg_len))
@@ -563,6 +574,24 @@ class Polyline:
         dist = np.hypot(*(q - foot).T)
         j = int(np.argmin(dist))
         return float(s_proj[j]), j, float(t[j]), foot[j], float(dist[j])
+
+    def _project_floats(self, qx: float, qy: float, s_min: float) -> tuple:
+        """:meth:`project` of a finite point, segment by segment in Python floats: the same
+        operations in the same order (np.clip's and np.maximum's comparisons, np.hypot)."""
+        best = None
+        for j, (ax, ay, dx, dy, l2, s0, sl) in enumerate(self._segs):
+            t = ((qx - ax) * dx + (qy - ay) * dy) / l2
+            t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)  # np.clip keeps a -0.0
+            s, end = s0 + t * sl, s0 + sl
+            lim = s_min if s_min < end else end
+            s = s if s > lim else lim
+            t = (s - s0) / sl
+            fx, fy = ax + t * dx, ay + t * dy
+            dist = float(np.hypot(qx - fx, qy - fy))
+            if best is None or dist < best[-1]:
+                best = (s, j, t, fx, fy, dist)
+        s, j, t, fx, fy, dist = best
+        return s, j, t, np.array([fx, fy]), dist
 
     def distance(self, p: ArrayLike) -> Array:
         """Distances (N,) [m] of points ``p`` (N, 2) [m] to the path (no progress rule)."""

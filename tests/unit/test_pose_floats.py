@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 import pytest
 
@@ -42,3 +44,38 @@ def test_pose_operations_are_the_numpy_formula_exactly():
     )
     with np.errstate(invalid="ignore"):  # cos(inf), as the formula: NaN
         assert np.isnan(compose([0.0, 0.0, np.inf], [1.0, 0.0, 0.0])).all()
+
+
+def _project_ref(line, p, s_min=0.0):
+    """Polyline.project by its array formula (the same line with the float path off)."""
+    ref = copy.copy(line)
+    ref._segs = None
+    return ref.project(p, s_min)
+
+
+def _bits(r):
+    s, j, t, foot, dist = r
+    return np.array([s, t, *foot, dist]).view(np.int64).tolist(), j  # -0.0 is not 0.0 here
+
+
+def test_project_on_floats_is_the_numpy_formula_exactly():
+    """Polyline.project of one finite point on a path of a few segments (the mission's) runs
+    on floats: the numbers of the array formula, bit for bit, signs of zeros included."""
+    from nao_teach.geometry import Polyline
+    from nao_teach.mission.models import reference_path
+    from nao_teach.sim.world import load_scenario, scenario_names
+
+    rng = np.random.default_rng(12)
+    lines = [Polyline(reference_path(load_scenario(n))) for n in scenario_names()]
+    lines += [Polyline([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]])]
+    lines += [Polyline(rng.normal(0.0, 2.0, (12, 2)))]
+    for line in lines:
+        assert line._segs is not None
+        pts = np.concatenate([line.points, line.points + 1e-12, rng.uniform(-3.0, 8.0, (300, 2))])
+        for p in pts:
+            for s_min in (0.0, -0.0, -0.3, float(rng.uniform(0.0, line.length)), 1e9):
+                assert _bits(line.project(p, s_min)) == _bits(_project_ref(line, p, s_min))
+    long = Polyline(rng.normal(0.0, 2.0, (40, 2)))  # many segments: the array formula itself
+    assert long._segs is None
+    nan = lines[0].project([np.nan, 0.0])  # not finite: the array formula (NaN where it gives)
+    assert _bits(nan) == _bits(_project_ref(lines[0], [np.nan, 0.0]))
