@@ -7,6 +7,7 @@ metres and radians, theta counter-clockwise and wrapped to [-pi, pi). Points are
 
 from __future__ import annotations
 
+import bisect
 import math
 
 import numpy as np
@@ -518,6 +519,7 @@ class Polyline:
         self.length = float(np.sum(self.seg_len))
         self._len2 = self.seg_len**2
         self._psi = np.arctan2(self.d[:, 1], self.d[:, 0])
+        self._s0_list = self.s0.tolist()
         #: per kept segment (ax, ay, dx, dy, len², s0, len) as floats, for project's few-segment
         #: path (a mission's reference path, projected every control period)
         self._segs = (
@@ -533,7 +535,7 @@ class Polyline:
 
     def segment_at(self, s: float) -> int:
         """Index of the kept segment that holds arc length ``s`` (clamped to the path)."""
-        k = int(np.searchsorted(self.s0, s, side="right")) - 1
+        k = bisect.bisect_right(self._s0_list, s) - 1  # np.searchsorted(side="right")'s index
         return min(max(k, 0), len(self.seg_len) - 1)
 
     def point_at(self, s: float) -> Array:

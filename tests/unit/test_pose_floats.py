@@ -79,3 +79,16 @@ def test_project_on_floats_is_the_numpy_formula_exactly():
     assert long._segs is None
     nan = lines[0].project([np.nan, 0.0])  # not finite: the array formula (NaN where it gives)
     assert _bits(nan) == _bits(_project_ref(lines[0], [np.nan, 0.0]))
+
+
+def test_segment_at_is_searchsorted():
+    """Polyline.segment_at by bisect: np.searchsorted(side="right")'s index, clamped."""
+    from nao_teach.geometry import Polyline
+
+    rng = np.random.default_rng(13)
+    line = Polyline(np.cumsum(rng.uniform(0.1, 1.0, (9, 2)), axis=0))
+    ss = [*line.s0.tolist(), -0.0, -1.0, line.length, 1e9, np.nan, *rng.uniform(-1, 12, 200)]
+    for s in ss:
+        k = int(np.searchsorted(line.s0, s, side="right")) - 1
+        assert line.segment_at(s) == min(max(k, 0), len(line.seg_len) - 1)
+        assert line.segment_at(np.float64(s)) == line.segment_at(s)
