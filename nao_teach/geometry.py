@@ -7,6 +7,7 @@ metres and radians, theta counter-clockwise and wrapped to [-pi, pi). Points are
 
 from __future__ import annotations
 
+import bisect
 import math
 
 import numpy as np
@@ -138,13 +139,21 @@ def _compose(
     """:func:`compose` of two poses given as floats. Python floats and ``math`` give numpy's
     numbers here (IEEE arithmetic; libm's cos and sin, tested) without its per-call cost on
     three numbers."""
-    c, s = math.cos(at), math.sin(at)
+    c, s = _cos_sin(at)
     return ax + c * bx - s * by, ay + s * bx + c * by, wrap_angle_scalar(at + bt)
+
+
+def _cos_sin(a: float) -> tuple[float, float]:
+    """``cos a, sin a`` by ``math``; a non-finite angle as numpy gives it (NaN), not a
+    ``math domain error``."""
+    if math.isfinite(a):
+        return math.cos(a), math.sin(a)
+    return float(np.cos(a)), float(np.sin(a))
 
 
 def _inverse(ax: float, ay: float, at: float) -> tuple[float, float, float]:
     """:func:`inverse` of a pose given as floats."""
-    c, s = math.cos(at), math.sin(at)
+    c, s = _cos_sin(at)
     return -c * ax - s * ay, s * ax - c * ay, wrap_angle_scalar(-at)
 
 
@@ -543,6 +552,7 @@ class Polyline:
         self.length = float(np.sum(self.seg_len))
         self._len2 = self.seg_len**2
         self._psi = np.arctan2(self.d[:, 1], self.d[:, 0])
+        self._s0_list = self.s0.tolist()  # for segment_at's bisect
         #: per kept segment, as floats for :meth:`project`: a, d, |d|², s0, |d|, s0 + |d|
         self._rows = list(
             zip(
@@ -563,7 +573,7 @@ class Polyline:
 
     def segment_at(self, s: float) -> int:
         """Index of the kept segment that holds arc length ``s`` (clamped to the path)."""
-        k = int(np.searchsorted(self.s0, s, side="right")) - 1
+        k = bisect.bisect_right(self._s0_list, s) - 1  # np.searchsorted(side="right")'s index
         return min(max(k, 0), len(self.seg_len) - 1)
 
     def point_at(self, s: float) -> Array:

@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from nao_teach import hardware as hw
-from nao_teach.geometry import RayFan, ray_hits, wrap_angle
+from nao_teach.geometry import RayFan, ray_hits, wrap_angle_scalar
 
 from .world import World
 
@@ -45,6 +45,7 @@ __all__ = [
     "laser_ranges_pymunk",
     "laser_rows",
     "laser_table",
+    "laser_table_count",
     "table_rows",
     "sonar",
     "sonar_echoes",
@@ -76,8 +77,8 @@ _LASER_ANGLES = (np.arange(STEP_FIRST, STEP_LAST + 1) - STEP_CENTER) * hw.URG_ST
 _LASER_ANGLES.flags.writeable = False
 _LASER_DX, _LASER_DY = np.cos(_LASER_ANGLES), np.sin(_LASER_ANGLES)
 _URG_MAX = DETECTING_LENGTH_MAX_MM / 1000.0
-_LASER_DXY = np.stack([_LASER_DX, _LASER_DY])  # (2, N_BEAMS)
-_LASER_DXY.flags.writeable = False
+_LASER_DXY_T = np.stack([_LASER_DX, _LASER_DY], axis=1)  # (N_BEAMS, 2): rows gathered per beam
+_LASER_DXY_T.flags.writeable = False
 #: the N_BEAMS (683) beams as a ready-to-cast fan (read-only arrays)
 _LASER_FAN = RayFan(_LASER_ANGLES, _LASER_DX, _LASER_DY)
 
@@ -181,7 +182,12 @@ def _add_noise(r: Array, rng: np.random.Generator, cfg: LaserConfig) -> Array:
 
     Always draws N_BEAMS normals (so a seed fixes the sequence); misses (``inf``) stay ``inf``.
     """
-    noise = rng.standard_normal(N_BEAMS)
+    return _noisy(r, rng.standard_normal(N_BEAMS), cfg)
+
+
+def _noisy(r: Array, noise: Array, cfg: LaserConfig) -> Array:
+    """Ranges ``r`` (n,) [m] plus ``noise`` (n,) standard normals scaled by the URG's σ (a new
+    array, >= 0); element by element, so a slice of beams gets the numbers of the whole scan."""
     # a miss gets a huge finite sigma (not inf: inf · noise < 0 would give inf - inf = nan)
     sigma = np.where(r < 1.0, cfg.sigma_near, cfg.sigma_far_frac * np.minimum(r, 1e300))
     sigma *= noise
@@ -194,6 +200,13 @@ def _angle_mask(min_angle: float, max_angle: float) -> NDArray[np.bool_]:
     m = (_LASER_ANGLES >= min_angle) & (_LASER_ANGLES <= max_angle)
     m.flags.writeable = False
     return m
+
+
+@lru_cache(maxsize=64)
+def _angle_window(min_angle: float, max_angle: float) -> tuple[int, int]:
+    """The beams ``[i0, i1)`` inside the opening angle: one run, as the angles ascend."""
+    idx = _angle_mask(min_angle, max_angle).nonzero()[0]
+    return (int(idx[0]), int(idx[-1]) + 1) if idx.size else (0, 0)
 
 
 def laser_ranges_pymunk(world: World, max_range: float = DETECTING_LENGTH_MAX_MM / 1000.0) -> Array:
@@ -229,22 +242,32 @@ def laser_table(
     first, in step order, with whole millimetres; the rest are zeros. :func:`table_rows` turns
     it into the list :func:`laser_rows` gives (the same numbers).
     """
+    return laser_table_count(world, config, rng)[0]
+
+
+def laser_table_count(
+    world: World, config: LaserConfig | None = None, rng: np.random.Generator | None = None
+) -> tuple[NDArray[np.float64], int]:
+    """:func:`laser_table` and how many of its rows passed the filters (the first ``k``)."""
     cfg = config or _DEFAULT_LASER
-    r = _true_scan(world)[0]
+    # Only the beams inside the opening angle (one run of steps) are worked on; the noise is
+    # still drawn for all N_BEAMS (the seed's sequence), each beam keeping its own draw.
+    i0, i1 = _angle_window(cfg.min_angle, cfg.max_angle)
+    r = _true_scan(world)[0][i0:i1]
     if rng is not None:
-        r = _add_noise(r, rng, cfg)
+        r = _noisy(r, rng.standard_normal(N_BEAMS)[i0:i1], cfg)
     mm = np.rint(r * 1000.0)  # inf (no hit) fails the length test
-    ok = _angle_mask(cfg.min_angle, cfg.max_angle) & (mm >= cfg.min_length_mm)
+    ok = mm >= cfg.min_length_mm
     ok &= mm <= cfg.max_length_mm
     idx = ok.nonzero()[0]  # one scan of the mask, then gathers
     k = idx.shape[0]
     T = np.zeros((N_BEAMS, 4))
     L = mm.take(idx)
     T[:k, 0] = L
-    T[:k, 1] = _LASER_ANGLES.take(idx)
+    T[:k, 1] = _LASER_ANGLES[i0:i1].take(idx)
     # x, y [mm] as one (k, 2) block: one product, one rounding pass
-    T[:k, 2:] = np.rint(L[:, None] * _LASER_DXY.take(idx, axis=1).T)
-    return T
+    T[:k, 2:] = np.rint(L[:, None] * _LASER_DXY_T[i0:i1].take(idx, axis=0))
+    return T, k
 
 
 def table_rows(table: NDArray[np.float64]) -> list[list]:
@@ -300,14 +323,18 @@ def sonar_limits(profile: str = "nao4") -> tuple[float, float, float]:
 
 def _cone_distances(world: World) -> tuple[Array, NDArray[np.int64]]:
     """Distance² from the chest transducer to each cone beam's hit (both cones), hit index."""
-    r, hit = _true_scan(world)
+    return _cone_d2(world), _true_scan(world)[1][_SONAR_BEAMS]
+
+
+def _cone_d2(world: World) -> Array:
+    """Distance² from the chest transducer to each cone beam's hit (both cones)."""
     # distance² from the transducer at (SONAR_X, 0) to each hit point r (cos a, sin a) of both
     # cones at once (written so that a miss, r = inf, stays inf instead of inf - inf = nan)
-    d2 = r[_SONAR_BEAMS]
+    d2 = _true_scan(world)[0][_SONAR_BEAMS]
     d2 -= _SONAR_CX
     d2 *= d2
     d2 += _SONAR_CY2
-    return d2, hit[_SONAR_BEAMS]
+    return d2
 
 
 def _echo(d: float, rng: np.random.Generator | None, profile: str) -> float:
@@ -335,7 +362,7 @@ def sonar(
     estimate beyond (:func:`sonar_limits`). With ``rng`` a 1 cm Gaussian noise is added to
     in-range echoes (5 % of the distance to estimates).
     """
-    d2 = _cone_distances(world)[0]
+    d2 = _cone_d2(world)
     near = (d2[:_SONAR_SPLIT].min(), d2[_SONAR_SPLIT:].min())
     left, right = (_echo(math.sqrt(float(n2)), rng, profile) for n2 in near)
     return left, right
@@ -438,47 +465,80 @@ def landmark_detections(
     if not sc.landmarks:
         return []
     X = world.true_pose()
+    ox, oy, th = X.tolist()
     centers, half_diam, half_h = world.static_memo("landmark_arrays", lambda: _landmark_arrays(sc))
+    # the transcendental functions on the arrays, the rest on the few landmarks' floats
     rel = centers - X[:2]
-    d = np.hypot(rel[:, 0], rel[:, 1])
-    alpha = wrap_angle(np.arctan2(rel[:, 1], rel[:, 0]) - X[2])
-    size = 2.0 * np.arctan2(half_diam, d)
-    beta = np.arctan2(cam.height - half_h, d)
-    cand = (
-        (d <= cam.max_range)
-        & (np.abs(alpha) + size / 2 <= cam.hfov / 2)
-        & (np.abs(beta) <= cam.vfov / 2)
-    )
-    idx = np.flatnonzero(cand)
-    if idx.size == 0:
+    dist = np.hypot(rel[:, 0], rel[:, 1])
+    bearing = np.arctan2(rel[:, 1], rel[:, 0]).tolist()
+    size = (2.0 * np.arctan2(half_diam, dist)).tolist()
+    beta = np.arctan2(cam.height - half_h, dist).tolist()
+    d = dist.tolist()
+    idx, alpha = [], []
+    for j, dj in enumerate(d):
+        a = wrap_angle_scalar(bearing[j] - th)
+        seen = abs(a) + size[j] / 2 <= cam.hfov / 2 and abs(beta[j]) <= cam.vfov / 2
+        if dj <= cam.max_range and seen:
+            idx.append(j)
+            alpha.append(a)
+    if not idx:
         return []
     g = world.geometry()
-    T = ray_hits(X[:2], X[2] + alpha[idx], g.segments, g.circles)  # (c, P) every hit
-    prim_lm, prim_h = g.landmark_ids, g.heights
+    ang = np.array([th + a for a in alpha])  # the centre rays, as ray_hits turns them
+    dxs, dys = np.cos(ang).tolist(), np.sin(ang).tolist()
+    prim_lm, prim_h = g.ray_terms[2:]
     out = []
-    for row, j in enumerate(idx.tolist()):
+    for row, j in enumerate(idx):
         lm = sc.landmarks[j]
-        t_row = T[row]
-        own = prim_lm == lm.id
-        t_self = float(np.min(t_row[own])) if own.any() else math.inf
+        t_row = _centre_ray_hits(g, ox, oy, dxs[row], dys[row])
+        t_self = min([t for t, i in zip(t_row, prim_lm, strict=True) if i == lm.id] or [math.inf])
         if not math.isfinite(t_self):
             continue
         # Occluded when something nearer on the centre ray rises above the line of sight from
         # the camera to the landmark's mid-height (a low box does not hide a tall landmark).
-        front = (~own) & (t_row < t_self)
-        if front.any():
-            sight = cam.height + (lm.height / 2.0 - cam.height) * t_row[front] / float(d[j])
-            if np.any(prim_h[front] >= sight):
-                continue
-        a, b, sx = float(alpha[j]), float(beta[j]), float(size[j])
+        k, dj = lm.height / 2.0 - cam.height, d[j]
+        if any(
+            h >= cam.height + k * t / dj
+            for t, i, h in zip(t_row, prim_lm, prim_h, strict=True)
+            if i != lm.id and t < t_self
+        ):
+            continue
+        a, b, sx = alpha[row], beta[j], size[j]
         if rng is not None:
             n = rng.standard_normal(3)
             a += cam.angle_noise * float(n[0])
             b += cam.angle_noise * float(n[1])
             sx *= 1.0 + cam.size_noise * float(n[2])
-        out.append((float(d[j]), [[1, a, b, sx, sx, 0.0], [int(lm.id)]]))
+        out.append((d[j], [[1, a, b, sx, sx, 0.0], [int(lm.id)]]))
     out.sort(key=lambda t: t[0])
     return [m for _, m in out]
+
+
+def _centre_ray_hits(g: Any, ox: float, oy: float, dx: float, dy: float) -> list[float]:
+    """:func:`nao_teach.geometry.ray_hits` of one ray (origin ``o``, unit direction ``d``) in
+    Python floats: the distance to every primitive of ``g`` (segments, then circles), ``inf``
+    where it misses. The same operations in the same order, so the same numbers (a test holds
+    them to ray_hits), without numpy's per-call cost on a (1, P) array."""
+    segs, circs = g.ray_terms[:2]
+    out = []
+    for x0, y0, ex, ey in segs:
+        ax, ay = x0 - ox, y0 - oy
+        den = dx * ey - dy * ex
+        if den == 0.0:  # parallel: numpy's inf/nan fail the tests below
+            out.append(math.inf)
+            continue
+        inv = 1.0 / den
+        t = (ax * ey - ay * ex) * inv
+        u = (ax * dy - ay * dx) * inv
+        out.append(t if t > 1e-9 and 0.0 <= u <= 1.0 else math.inf)
+    for cx, cy, r2 in circs:
+        ocx, ocy = ox - cx, oy - cy
+        b = dx * ocx + dy * ocy
+        c = ocx * ocx + ocy * ocy - r2
+        disc = b * b - c
+        t = -b - math.sqrt(disc) if disc >= 0.0 else math.nan  # nan: the line misses it
+        out.append(t if t > 1e-9 and c > 0.0 else math.inf)
+    return out
 
 
 def _landmark_arrays(sc: Any) -> tuple[Array, Array, Array]:

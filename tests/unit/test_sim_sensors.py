@@ -258,6 +258,116 @@ def test_landmark_detected_value_layout():
     assert S.landmark_detected_value(w) == []
 
 
+def test_centre_ray_hits_are_ray_hits_exactly():
+    """The camera's one-ray cast in floats gives geometry.ray_hits' numbers bit for bit: every
+    primitive of the shipped worlds and of a room with boxes and circles, from many poses, rays
+    through segment end points, along walls and tangent to circles included."""
+    from nao_teach.geometry import ray_hits
+
+    rng = np.random.default_rng(6)
+    room = _room(
+        landmarks=[_lm(1, 2.0, 0.5), _lm(2, 1.0, -1.0, 0.2)],
+        obstacles=[{"shape": "box", "center": [3.0, 1.0], "size": [0.4, 0.3], "angle": 0.4}],
+    )
+    worlds = [World(n) for n in scenario_names()] + [room]
+    for w in worlds:
+        g = w.geometry()
+        pts = np.concatenate([g.segments.reshape(-1, 2), g.circles[:, :2]])
+        for _ in range(40):
+            o = pts[rng.integers(len(pts))] + rng.normal(0.0, 1.0, 2)
+            aim = pts[rng.integers(len(pts), size=4)] - o  # rays through end points, centres
+            ang = np.concatenate([rng.uniform(-np.pi, np.pi, 4), np.arctan2(aim[:, 1], aim[:, 0])])
+            ang = np.concatenate([ang, [0.0, np.pi / 2, np.pi]])  # along axis-parallel walls
+            T = ray_hits(o, ang, g.segments, g.circles)
+            ox, oy = o.tolist()
+            for row, (dx, dy) in enumerate(
+                zip(np.cos(ang).tolist(), np.sin(ang).tolist(), strict=True)
+            ):
+                got = S._centre_ray_hits(g, ox, oy, dx, dy)
+                assert got == T[row].tolist(), (w.scenario.name, o, ang[row])
+        assert np.isfinite(T).any()  # hits were compared, not only misses
+
+
+def _detections_by_arrays(world, cam, rng):
+    """landmark_detections as first written, on numpy arrays and geometry.ray_hits (the
+    reference the float version is held to)."""
+    from nao_teach.geometry import ray_hits, wrap_angle
+
+    sc, X, g = world.scenario, world.true_pose(), world.geometry()
+    centers = np.array([lm.shape.center for lm in sc.landmarks], dtype=float).reshape(-1, 2)
+    half_diam = np.array([lm.shape.diameter for lm in sc.landmarks], dtype=float) / 2.0
+    half_h = np.array([lm.height for lm in sc.landmarks], dtype=float) / 2.0
+    rel = centers - X[:2]
+    d = np.hypot(rel[:, 0], rel[:, 1])
+    alpha = wrap_angle(np.arctan2(rel[:, 1], rel[:, 0]) - X[2])
+    size = 2.0 * np.arctan2(half_diam, d)
+    beta = np.arctan2(cam.height - half_h, d)
+    cand = (d <= cam.max_range) & (np.abs(alpha) + size / 2 <= cam.hfov / 2)
+    idx = np.flatnonzero(cand & (np.abs(beta) <= cam.vfov / 2))
+    if idx.size == 0:
+        return []
+    T = ray_hits(X[:2], X[2] + alpha[idx], g.segments, g.circles)
+    out = []
+    for row, j in enumerate(idx.tolist()):
+        lm, t_row = sc.landmarks[j], T[row]
+        own = g.landmark_ids == lm.id
+        t_self = float(np.min(t_row[own])) if own.any() else math.inf
+        if not math.isfinite(t_self):
+            continue
+        front = (~own) & (t_row < t_self)
+        sight = cam.height + (lm.height / 2.0 - cam.height) * t_row[front] / float(d[j])
+        if np.any(g.heights[front] >= sight):
+            continue
+        a, b, sx = float(alpha[j]), float(beta[j]), float(size[j])
+        if rng is not None:
+            n = rng.standard_normal(3)
+            a += cam.angle_noise * float(n[0])
+            b += cam.angle_noise * float(n[1])
+            sx *= 1.0 + cam.size_noise * float(n[2])
+        out.append((float(d[j]), [[1, a, b, sx, sx, 0.0], [int(lm.id)]]))
+    out.sort(key=lambda t: t[0])
+    return [m for _, m in out]
+
+
+def test_landmark_detections_are_the_array_reference_exactly():
+    """Seen or hidden, and every number of each mark, as the numpy reference gives them, from
+    poses all over each shipped world (tall and low obstacles in front of landmarks)."""
+    rng = np.random.default_rng(9)
+    cams = (S.CameraModel(), S.CameraModel(height=0.2, max_range=5.0, hfov=1.2))
+    seen = 0
+    for name in scenario_names():
+        w = World(name)
+        g = w.geometry()
+        lo, hi = g.segments.reshape(-1, 2).min(axis=0), g.segments.reshape(-1, 2).max(axis=0)
+        for _ in range(60):
+            w.set_true_pose([*rng.uniform(lo, hi), rng.uniform(-np.pi, np.pi)])
+            for cam in cams:
+                seed = int(rng.integers(1000))
+                got = S.landmark_detections(w, cam, np.random.default_rng(seed))
+                assert got == _detections_by_arrays(w, cam, np.random.default_rng(seed))
+                seen += len(got)
+    assert seen > 50
+
+
+def _plain(v) -> bool:
+    """Only what libqi sends as it is: lists, ints, floats, str (no numpy, no tuples)."""
+    if type(v) is list:
+        return all(_plain(x) for x in v)
+    return type(v) in (int, float, str)
+
+
+def test_landmark_detected_value_is_plain_python():
+    """The simulator stores and serves the value as it is (no to_plain pass): plain Python."""
+    w = World("aisl_lab")
+    cam = S.CameraModel(height=np.float64(0.5), max_range=np.float64(3.0))
+    for layout in ("1.14", "2.x"):
+        for rng in (None, np.random.default_rng(2)):
+            v = S.landmark_detected_value(
+                w, cam, np.float64(3.25), rng, X_WR=np.array([0.1, 0.0, 0.05]), layout=layout
+            )
+            assert len(v[1]) == 2 and _plain(v), v
+
+
 def test_detection_noise_and_determinism():
     w = World("aisl_lab")
     a = S.landmark_detections(w, None, np.random.default_rng(1))
@@ -336,6 +446,42 @@ def test_laser_table_is_the_rows_in_numpy():
         assert S.table_rows(a) == rows
         k = int((a[:, 0] > 0).sum())
         assert not a[k:].any()  # padding at the back
+
+
+def _table_by_the_whole_scan(w, cfg, rng):
+    """The laser table as the specification reads: noise on every beam, then both filters."""
+    r = S.laser_ranges(w, rng, cfg)
+    mm = np.rint(r * 1000.0)
+    a = S.laser_angles()
+    ok = (a >= cfg.min_angle) & (a <= cfg.max_angle)
+    ok &= (mm >= cfg.min_length_mm) & (mm <= cfg.max_length_mm)
+    T = np.zeros((S.N_BEAMS, 4))
+    k = int(ok.sum())
+    T[:k, 0], T[:k, 1] = mm[ok], a[ok]
+    T[:k, 2] = np.rint(mm[ok] * np.cos(a[ok]))
+    T[:k, 3] = np.rint(mm[ok] * np.sin(a[ok]))
+    return T, k
+
+
+def test_laser_table_count_works_on_the_opening_angle_only():
+    """The table (worked out on the beams of the opening angle alone) is the one of the whole
+    scan, noise and all (every beam keeps its own draw), and ``k`` counts its passing rows."""
+    w = World("office", seed=2)
+    nao = SimNao(w, rng=np.random.default_rng(1))
+    narrow = S.LaserConfig(min_angle=-0.4, max_angle=1.1, min_length_mm=300, max_length_mm=2500)
+    for cfg in (S.LaserConfig(), S.LaserConfig.paper(), narrow):
+        for seed in range(3):
+            nao.move(0.1, 0.0, 0.3)
+            nao.step(0.4)
+            T, k = S.laser_table_count(w, cfg, np.random.default_rng(seed))
+            ref, k_ref = _table_by_the_whole_scan(w, cfg, np.random.default_rng(seed))
+            assert k == k_ref == int(np.count_nonzero(T[:, 0])) and 0 < k < S.N_BEAMS
+            assert np.array_equal(T, ref)
+            # the next draw of the generator is the same: all N_BEAMS normals were drawn
+            g1, g2 = np.random.default_rng(seed), np.random.default_rng(seed)
+            S.laser_table_count(w, cfg, g1)
+            S.laser_ranges(w, g2, cfg)
+            assert g1.standard_normal() == g2.standard_normal()
 
 
 def test_sonar_echoes_first_is_sonar_and_further_are_each_objects_nearest_point():

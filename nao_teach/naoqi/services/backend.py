@@ -38,7 +38,7 @@ import numpy as np
 
 from nao_teach.checks import finite_real
 
-from .errors import NAOqiError, to_plain
+from .errors import NAOqiError
 from .events import Subscriber
 from .joints import JOINTS
 from .keys import (
@@ -167,6 +167,8 @@ class SimBackend:
         self._laser = np.zeros((_sensors.N_BEAMS, 4))  # Device/Laser/Value, as a table
         self._laser.flags.writeable = False
         self._laser_rows: list[list] | None = None  # its row list, built when asked
+        #: how many rows of the current table passed the filters (they come first)
+        self.laser_count = 0
         #: how many scans have been cast: a new number means new rows (the server's cache key)
         self.laser_frame = 0
         self.subscribers: dict[str, Subscriber] = {}
@@ -201,23 +203,28 @@ class SimBackend:
         while remaining > 1e-12:
             # Control-step chunks only when something must look in between (a monitor such as
             # ALNavigation's, or a landmark signal); else one SimNao.step (it ticks itself).
-            fine = self._monitors or self._event_sources()
+            fine = bool(self._monitors) or self._event_sources()
             h = min(ctl if fine else 1.0, remaining)
             with self.lock:
                 self.nao.step(h)
                 for mon in list(self._monitors):
                     mon()
-                self._refresh_event_sources()
+                if fine:  # else no device has a listener (stepping the walk adds none)
+                    self._refresh_event_sources()
                 self.changed.notify_all()
             remaining -= h
             self.dispatch()
 
     def _event_sources(self) -> bool:
         """True when a subscribed device has a listener for its events (it must publish)."""
-        return bool(
-            (self.landmark_subscribers and self.listened(LANDMARK_KEY))
-            or (self.sonar_subscribers and any(self.listened(k) for k in SONAR_EVENTS))
-        )
+        # (a loop, not any() over a generator: this runs at every advance)
+        if self.landmark_subscribers and self.listened(LANDMARK_KEY):
+            return True
+        if self.sonar_subscribers:
+            for k in SONAR_EVENTS:
+                if self.listened(k):
+                    return True
+        return False
 
     def _refresh_event_sources(self) -> None:
         # Extractors publish by themselves while subscribed; a listener needs them pushed.
@@ -392,7 +399,9 @@ class SimBackend:
         get is built from it only when one asks (:meth:`laser_rows`)."""
         with self.lock:
             if self.laser_on and self._due("laser", self.rates.laser):
-                table = self.sensors.laser_table(self.world, self.laser_config, self.rng_laser)
+                table, self.laser_count = self.sensors.laser_table_count(
+                    self.world, self.laser_config, self.rng_laser
+                )
                 table.flags.writeable = False
                 self._laser = table
                 self._laser_rows = None
@@ -483,15 +492,14 @@ class SimBackend:
         """
         with self.lock:
             if self.landmark_subscribers and self._due("camera", self.rates.camera):
-                value = to_plain(
-                    self.sensors.landmark_detected_value(
-                        self.world,
-                        self.camera,
-                        self.time,
-                        self.rng_camera,
-                        X_WR=self.nao.odometry(),
-                        layout=self.profile.landmark_layout,
-                    )
+                # plain lists, ints, floats and str already (what libqi sends): no to_plain
+                value = self.sensors.landmark_detected_value(
+                    self.world,
+                    self.camera,
+                    self.time,
+                    self.rng_camera,
+                    X_WR=self.nao.odometry(),
+                    layout=self.profile.landmark_layout,
                 )
                 if value:
                     self.raise_event(LANDMARK_KEY, value)
