@@ -346,23 +346,41 @@ def wall_directions(
     segs : index arrays of the scan's segments (:func:`segment`)
     min_length : shortest wall piece [m] (first-to-last point)
 
-    Each segment is first cut at its corners (:func:`split_at_corners`): in a room larger than
-    the laser's range gap, two walls and their corner come as one unbroken segment. A piece
-    counts when it has at least 15 points, is at least ``min_length`` long and is straight (RMS
-    distance of its points from their principal line below 1 cm, so a rounded corner is not a
-    wall). The angle is in R, wrapped to [-π/2, π/2) (a line has no sense).
+    A segment counts when it has at least 15 points, is at least ``min_length`` long and is
+    straight (RMS distance of its points from their principal line below 1 cm, so a rounded
+    corner is not a wall). One that is not straight is cut at its corners
+    (:func:`split_at_corners`) and each piece is tried the same way: in a room larger than
+    aisl_lab two walls and their corner come as one unbroken segment. The angle is in R,
+    wrapped to [-π/2, π/2) (a line has no sense).
     """
     P = np.asarray(points, dtype=float)
     out = []
-    pieces = [sgi[a:b] for sgi in segs if len(sgi) >= 15 for a, b in split_at_corners(P[sgi])]
-    for sgi in pieces:
+    for sgi in segs:
         if len(sgi) < 15:  # the cheap tests first, before the segment's points are gathered
             continue
         (x0, y0), (x1, y1) = P[[sgi[0], sgi[-1]]].tolist()
         length = math.hypot(x1 - x0, y1 - y0)
-        if not length < min_length and (wall := _straight_wall(P[sgi], length)) is not None:
-            out.append(wall)
+        if not length < min_length:
+            out += _walls_of_segment(P[sgi], 0, len(sgi), length, min_length)
     return np.array(out).reshape(-1, 2)
+
+
+def _walls_of_segment(
+    P: Array, a: int, b: int, length: float, min_length: float
+) -> list[tuple[float, float]]:
+    """The walls of one segment ``P[a:b]`` (its ends ``length`` apart, at least ``min_length``):
+    itself when straight, else its straight pieces (:func:`split_at_corners`)."""
+    wall = _straight_wall(P[a:b], length)
+    if wall is not None:
+        return [wall]
+    out = []
+    pieces = split_at_corners(P[a:b])
+    for i, k in pieces if pieces != [(0, b - a)] else ():
+        (x0, y0), (x1, y1) = P[[a + i, a + k - 1]].tolist()
+        piece = math.hypot(x1 - x0, y1 - y0)
+        if not piece < min_length and (wall := _straight_wall(P[a + i : a + k], piece)) is not None:
+            out.append(wall)
+    return out
 
 
 def _wall_directions(
@@ -374,15 +392,10 @@ def _wall_directions(
     for j, (a, b) in enumerate(bounds):
         if b - a < 15:
             continue
-        pieces = split_at_corners(P[a:b])
-        if pieces == [(0, b - a)]:  # straight: the segment's own ends
-            pieces_ends = [(a, b, ends[3 * j], ends[3 * j + 1])]
-        else:
-            pieces_ends = [(a + i, a + k, *P[[a + i, a + k - 1]].tolist()) for i, k in pieces]
-        for pa, pb, (x0, y0), (x1, y1) in pieces_ends:
-            length = math.hypot(x1 - x0, y1 - y0)
-            if not length < min_length and (wall := _straight_wall(P[pa:pb], length)) is not None:
-                out.append(wall)
+        (x0, y0), (x1, y1) = ends[3 * j], ends[3 * j + 1]
+        length = math.hypot(x1 - x0, y1 - y0)
+        if not length < min_length:
+            out += _walls_of_segment(P, a, b, length, min_length)
     return np.array(out).reshape(-1, 2)
 
 
@@ -408,7 +421,7 @@ def _straight_wall(pts: Array, length: float) -> tuple[float, float] | None:
 
 
 def split_at_corners(
-    points: ArrayLike, tol: float = 0.05, min_points: int = 15
+    points: ArrayLike, tol: float = 0.05, min_points: int = 15, max_depth: int = 2
 ) -> list[tuple[int, int]]:
     """Cut a run of scan points at its corners: the iterative end-point fit.
 
@@ -423,6 +436,8 @@ def split_at_corners(
     tol : largest distance from the chord of a straight piece [m]: 5 cm, five times the
         URG-04LX's 1 cm range noise below 1 m, far below what a corner of two walls gives
     min_points : pieces with fewer points are dropped
+    max_depth : cuts of a cut at most this deep (2: up to four pieces, a U of walls and more):
+        a far wall's range noise (1 % of the range) must not cut it into crumbs
 
     Returns
     -------
@@ -430,9 +445,9 @@ def split_at_corners(
     """
     P = np.asarray(points, dtype=float)
     out: list[tuple[int, int]] = []
-    todo = [(0, len(P))]
+    todo = [(0, len(P), 0)]
     while todo:
-        a, b = todo.pop()
+        a, b, depth = todo.pop()
         if b - a < min_points:
             continue
         (x0, y0), (x1, y1) = P[a].tolist(), P[b - 1].tolist()
@@ -443,8 +458,8 @@ def split_at_corners(
         q = P[a:b]
         dist = np.abs((q[:, 0] - x0) * dy - (q[:, 1] - y0) * dx)  # × chord
         i = int(dist.argmax())
-        if dist[i] > tol * chord and 0 < i < b - a - 1:
-            todo += [(a + i, b), (a, a + i + 1)]
+        if depth < max_depth and dist[i] > tol * chord and 0 < i < b - a - 1:
+            todo += [(a + i, b, depth + 1), (a, a + i + 1, depth + 1)]
         else:
             out.append((a, b))
     return sorted(out)
