@@ -188,8 +188,9 @@ class FilterSettings:
         wall seen by the laser updates the heading, given the room's wall directions (mod π;
         default: those of the scenario's walls). With a single landmark in view the heading is
         not observable and the walk's systematic curve drives the estimate off; a wall of known
-        direction pins it. ``sigma_wall`` [rad] is that measurement's noise (measured on the
-        simulator: 1.95 mrad rms, white, unbiased)
+        direction pins it. ``sigma_wall`` [rad] is that measurement's noise (the longest wall of
+        a scan at 400 random poses of the simulator: 0.91 mrad rms in office, 0.66 in
+        aisl_lab, since walls are cut at their corners; 1.8 / 1.5 mrad before)
     ekfslam : which filter runs: None/True (default) the package's one EKF-SLAM,
         :class:`~nao_teach.estimation.ekf_slam.EKFSLAM`, with a student's
         ``predict``/``update``/``add_landmark`` of ``MissionSteps`` plugged in through its
@@ -208,7 +209,7 @@ class FilterSettings:
     calibration_prior_m: float = 0.3
     wall_heading: bool = True
     wall_directions: tuple[float, ...] | None = None
-    sigma_wall: float = 0.002
+    sigma_wall: float = 0.001
     ekfslam: bool | None = None
     fej: bool = False
 

@@ -133,7 +133,7 @@ def test_sigma_wall_matches_the_measured_wall_heading_error():
     robot, sim = Robot(session), session.service("NaoTeachSim")
     rng = np.random.default_rng(0)
     nu = []
-    while len(nu) < 40:
+    while len(nu) < 200:  # the rms of 40 draws of this heavy-tailed error varies by ±30 %
         X = np.array([rng.uniform(0.5, 7.5), rng.uniform(0.5, 5.5), rng.uniform(-np.pi, np.pi)])
         if abs(X[0] - 4.5) < 0.4 and X[1] < 3.5:
             continue  # inside the partition wall
