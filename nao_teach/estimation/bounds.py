@@ -18,7 +18,6 @@ this matrix for the latest pose, step by step; the test holds the two equal.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -27,7 +26,8 @@ from scipy import sparse
 from scipy.sparse.linalg import splu
 
 from nao_teach.checks import covariance, finite_vector
-from nao_teach.estimation.ekf_slam import observe_point
+from nao_teach.estimation.ekf_slam import jacobians_odometry, observe_point
+from nao_teach.geometry import between
 
 __all__ = ["between_jacobians", "slam_crlb"]
 
@@ -35,7 +35,11 @@ Array = np.ndarray
 
 
 def between_jacobians(X_a: ArrayLike, X_b: ArrayLike) -> tuple[Array, Array]:
-    """Jacobians of the relative pose ``X_a⁻¹ ⊕ X_b`` by ``X_a`` and by ``X_b``.
+    """Jacobians of the relative pose ``δ = X_a⁻¹ ⊕ X_b`` by ``X_a`` and by ``X_b``.
+
+    From eq. 2's composition ``X_b = X_a ⊕ δ`` and its Jacobians ``F_x, F_u``
+    (:func:`~nao_teach.estimation.ekf_slam.jacobians_odometry`): ``dX_b = F_x dX_a + F_u dδ``,
+    so ``J_b = F_u⁻¹ = F_uᵀ`` (a rotation) and ``J_a = −F_uᵀ F_x``.
 
     Parameters
     ----------
@@ -45,13 +49,8 @@ def between_jacobians(X_a: ArrayLike, X_b: ArrayLike) -> tuple[Array, Array]:
     -------
     J_a, J_b : (3, 3) each
     """
-    a = np.asarray(X_a, dtype=float)
-    b = np.asarray(X_b, dtype=float)
-    c, s = math.cos(a[2]), math.sin(a[2])
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    J_a = np.array([[-c, -s, -s * dx + c * dy], [s, -c, -c * dx - s * dy], [0.0, 0.0, -1.0]])
-    J_b = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
-    return J_a, J_b
+    F_x, F_u = jacobians_odometry(X_a, between(X_a, X_b))
+    return -F_u.T @ F_x, F_u.T
 
 
 def slam_crlb(

@@ -373,9 +373,11 @@ def _walls_of_segment(
     wall = _straight_wall(P[a:b], length)
     if wall is not None:
         return [wall]
-    out = []
     pieces = split_at_corners(P[a:b])
-    for i, k in pieces if pieces != [(0, b - a)] else ():
+    if pieces == [(0, b - a)]:  # no corner: the segment itself, already found not straight
+        return []
+    out = []
+    for i, k in pieces:
         (x0, y0), (x1, y1) = P[[a + i, a + k - 1]].tolist()
         piece = math.hypot(x1 - x0, y1 - y0)
         if not piece < min_length and (wall := _straight_wall(P[a + i : a + k], piece)) is not None:
