@@ -43,12 +43,10 @@ PAPER_LASER = {"laser_range_mm": (20, 1500), "laser_angle": (-math.pi / 2, math.
 #: independently beam by beam and whose walls are straight; a real URG-04LX also errs by surface
 #: (colour, incidence), the same way on all beams of one object, and a real wall is not a line.
 #: So: the URG spec as R's floor (±10 mm / 1 % and a beam step as 1σ), a wall heading good to
-#: 10 mrad, and the walk model's slip as specified.
+#: 10 mrad. (The walk's slip is the simulator's as specified, as for the default.)
 ROBOT_NOISE = {
     "objects": ObjectConfig(),
     "sigma_wall": 0.01,
-    "odo_xy_per_step": 0.0025,
-    "odo_theta_per_step": 0.0032,
 }
 
 
@@ -137,10 +135,12 @@ class NoiseSettings:
     odo_frac_xy, odo_frac_theta, odo_theta_per_m : the simulator's walking errors
         (``WalkErrorModel``): stride scale 5 % (sideways creep 4 %/m, odometry 1 %), turn
         scale 5 %, heading drift 0.12 rad/m
-    odo_xy_per_step, odo_theta_per_step : the slip per 0.1 s period as measured on the
-        simulated walk, 2.2 mm and 2.9 mrad (the model's 0.008 m/√s and 0.01 rad/√s give 2.5 mm
-        and 3.2 mrad at the velocity, and the physics' drive constraint smooths a little of it
-        away; ``tests/integration/test_mission_noise.py`` measures it)
+    odo_xy_per_step, odo_theta_per_step : the slip per 0.1 s period, 2.5 mm and 3.2 mrad: the
+        walk model's 0.008 m/√s and 0.01 rad/√s times √0.1 s. Measured on the simulated walk
+        over one period and as the growth rate over 10 periods (a smoothed slip would look
+        smaller over one period than it drives the pose over many; the filter needs the
+        latter): 2.56 mm and 3.28 mrad, 2.42 mm and 3.59 mrad, four seeds × 300 periods
+        (``tests/integration/test_mission_noise.py``)
     odo_lateral_per_m : prior 1σ of the sideways creep per metre walked [m/m]
     odo_white_frac : relative white noise of an odometry increment with ``walk_bias_states``
     pose_sigma0 : initial pose standard deviations [m, m, rad]
@@ -149,8 +149,8 @@ class NoiseSettings:
     odo_frac_xy: float = 0.05
     odo_frac_theta: float = 0.05
     odo_theta_per_m: float = 0.12
-    odo_xy_per_step: float = 0.0022
-    odo_theta_per_step: float = 0.0029
+    odo_xy_per_step: float = 0.0025
+    odo_theta_per_step: float = 0.0032
     odo_lateral_per_m: float = 0.04
     odo_white_frac: float = 0.01
     pose_sigma0: tuple[float, float, float] = (1e-3, 1e-3, 1e-3)

@@ -103,26 +103,32 @@ def test_walk_biases_are_learned_consistently():
 
 
 def test_q_slip_matches_the_simulated_walk():
-    """Per period, the true increment minus the odometry's: std within ±20 % of Q's slip."""
+    """The true increment minus the odometry's, against Q's slip: over one period (±10 %) and
+    as the growth rate over ten (±25 %: 120 sums). A smoothed slip would pass the first and
+    not the second; a Q fitted to the first alone was 12 % small (NEES 3.7 with the map known)."""
     errors = dataclasses.replace(WalkErrorModel.perfect(), slip_xy=0.008, slip_theta=0.01)
     cfg = MissionConfig()
-    session = SimSession("aisl_lab_no_obstacle", seed=3, nao_kwargs={"errors": errors})
-    robot, sim = Robot(session), session.service("NaoTeachSim")
     res = []
-    for cmd in [(0.1, 0.0, 0.0), (0.05, 0.0, 0.2)]:
-        robot.move(*cmd)
-        session.sleep(0.5)
-        o0, t0 = robot.odometry(), np.asarray(sim.getTruePose())
-        for _ in range(150):
-            session.sleep(cfg.period)
-            o1, t1 = robot.odometry(), np.asarray(sim.getTruePose())
-            d = between(t0, t1) - between(o0, o1)
-            d[2] = float(wrap_angle(d[2]))
-            res.append(d)
-            o0, t0 = o1, t1
-    std = np.std(res, axis=0)
+    for seed in (3, 4):
+        session = SimSession("aisl_lab_no_obstacle", seed=seed, nao_kwargs={"errors": errors})
+        robot, sim = Robot(session), session.service("NaoTeachSim")
+        for cmd in [(0.1, 0.0, 0.0), (0.0, 0.0, 0.3)]:
+            robot.move(*cmd)
+            session.sleep(0.5)
+            o0, t0 = robot.odometry(), np.asarray(sim.getTruePose())
+            for _ in range(300):
+                session.sleep(cfg.period)
+                o1, t1 = robot.odometry(), np.asarray(sim.getTruePose())
+                d = between(t0, t1) - between(o0, o1)
+                d[2] = float(wrap_angle(d[2]))
+                res.append(d)
+                o0, t0 = o1, t1
+        session.close()
+    res = np.array(res)  # (1200, 3): four runs of 300 periods, in order
     q = np.array([cfg.odo_xy_per_step, cfg.odo_xy_per_step, cfg.odo_theta_per_step])
-    np.testing.assert_allclose(std, q, rtol=0.2)
+    np.testing.assert_allclose(np.std(res, axis=0), q, rtol=0.1)
+    tens = res.reshape(-1, 10, 3).sum(axis=1)  # no window spans two runs (300 = 30 × 10)
+    np.testing.assert_allclose(np.std(tens, axis=0) / math.sqrt(10), q, rtol=0.25)
 
 
 def test_sigma_wall_matches_the_measured_wall_heading_error():
