@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import importlib
 import sys
+import warnings
 
 # command -> (module, function, one-line help). The function takes argv (list[str]) -> int.
 COMMANDS: dict[str, tuple[str, str, str]] = {
@@ -47,11 +48,30 @@ def main(argv: list[str] | None = None) -> int:
     except ImportError as exc:
         print(f"nao-teach {name}: cannot load {module}: {exc}", file=sys.stderr)
         return 2
+    shown = warnings.showwarning
+    warnings.showwarning = _plain_warnings(name, shown)
     try:
         return int(fn(rest) or 0)
     except KeyboardInterrupt:
         print(f"nao-teach {name}: interrupted", file=sys.stderr)
         return 130
+    finally:
+        warnings.showwarning = shown
+
+
+def _plain_warnings(command: str, plain):
+    """A ``warnings.showwarning`` that says the package's own warnings (a scenario's unknown
+    key, ...) in one line on stderr, as the errors are said:
+    ``nao-teach demo: warning: my_room.json: landmark: unknown key, ignored (...)``; others go
+    to ``plain``."""
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if category.__module__.startswith("nao_teach"):
+            print(f"nao-teach {command}: warning: {message}", file=file or sys.stderr)
+        else:
+            plain(message, category, filename, lineno, file, line)
+
+    return show
 
 
 if __name__ == "__main__":

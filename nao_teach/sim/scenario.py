@@ -34,8 +34,10 @@ from a :class:`Scenario`.
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import json
 import math
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from importlib import resources
@@ -58,6 +60,7 @@ __all__ = [
     "DEFAULT_OBSTACLE_HEIGHT",
     "DEFAULT_OBSTACLE_MASS",
     "ScenarioError",
+    "ScenarioWarning",
     "Shape",
     "Landmark",
     "Obstacle",
@@ -105,6 +108,13 @@ DEFAULT_OBSTACLE_HEIGHT = 0.35
 DEFAULT_OBSTACLE_MASS = 1.0
 
 _SHAPES = ("circle", "box")
+
+
+class ScenarioWarning(UserWarning):
+    """A scenario file has a key the format does not know (ignored; likely a typo).
+
+    Example: ``my_room.json: landmark: unknown key, ignored (did you mean 'landmarks'?)``.
+    """
 
 
 class ScenarioError(ValueError):
@@ -315,6 +325,38 @@ def _height(d: Mapping, default: float, src: str, where: str) -> float:
 
 # ------------------------------------------------------------------------------ parser phases
 
+#: the keys of the file format (DESIGN §5), per object; any other is warned about, not refused:
+#: a file of this shape with more in it must still load
+_KEYS = {
+    "": ("name", "description", "walls", "landmarks", "obstacles", "robot", "goal", "waypoints"),
+    "robot": ("start",),
+    "landmarks": ("id", "shape", "center", "radius", "size", "angle", "color", "height"),
+    "obstacles": (
+        "shape",
+        "center",
+        "radius",
+        "size",
+        "angle",
+        "movable",
+        "color",
+        "mass",
+        "height",
+    ),
+}
+
+
+def _warn_unknown_keys(d: Mapping, src: str, where: str, kind: str) -> None:
+    """Warn (:class:`ScenarioWarning`) about each key of ``d`` the format does not know: a
+    misspelt ``"landmark"`` would otherwise leave a room without landmarks, silently."""
+    known = _KEYS[kind]
+    for key in d:
+        if key in known:
+            continue
+        close = difflib.get_close_matches(str(key), known, n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        field = f"{where}.{key}" if where else str(key)
+        warnings.warn(f"{src}: {field}: unknown key, ignored{hint}", ScenarioWarning, stacklevel=4)
+
 
 def _parse_shape(d: Any, src: str, where: str) -> Shape:
     if not isinstance(d, Mapping):
@@ -360,6 +402,7 @@ def _parse_landmarks(d: Mapping, src: str) -> list[Landmark]:
     for i, lm in enumerate(_list(d.get("landmarks", []), src, "landmarks", "")):
         where = f"landmarks[{i}]"
         sh = _parse_shape(lm, src, where)
+        _warn_unknown_keys(lm, src, where, "landmarks")
         lid = _get(lm, "id", src, where + ".")
         if not isinstance(lid, int) or isinstance(lid, bool):
             raise _fail(src, f"{where}.id", f"must be an integer, got {lid!r}")
@@ -376,6 +419,7 @@ def _parse_obstacles(d: Mapping, src: str) -> list[Obstacle]:
     for i, ob in enumerate(_list(d.get("obstacles", []), src, "obstacles", "")):
         where = f"obstacles[{i}]"
         sh = _parse_shape(ob, src, where)
+        _warn_unknown_keys(ob, src, where, "obstacles")
         movable = ob.get("movable", False)
         if not isinstance(movable, bool):
             raise _fail(src, f"{where}.movable", f"must be true or false, got {movable!r}")
@@ -396,6 +440,7 @@ def _parse_poses(d: Mapping, src: str) -> tuple[Array, Array, Array | None]:
     robot = _get(d, "robot", src, "")
     if not isinstance(robot, Mapping):
         raise _fail(src, "robot", f"must be an object with a 'start' pose, got {robot!r}")
+    _warn_unknown_keys(robot, src, "robot", "robot")
     start = np.array(_point(_get(robot, "start", src, "robot."), 3, src, "robot.start"))
     goal = np.array(_point(_get(d, "goal", src, ""), 3, src, "goal"))
     waypoints = None
@@ -462,6 +507,7 @@ def _parse(d: Any, src: str) -> Scenario:
     """Check and build a :class:`Scenario` from a decoded file ``d`` (``src`` names it)."""
     if not isinstance(d, Mapping):
         raise _fail(src, "<top level>", f"must be a JSON object, got {type(d).__name__}")
+    _warn_unknown_keys(d, src, "", "")
     name = _parse_name(d, src)
     walls = _parse_walls(d, src)
     landmarks = _parse_landmarks(d, src)

@@ -46,6 +46,7 @@ from .scenario import Landmark as Landmark
 from .scenario import Obstacle as Obstacle
 from .scenario import Scenario as Scenario
 from .scenario import ScenarioError as ScenarioError
+from .scenario import ScenarioWarning as ScenarioWarning
 from .scenario import landmark_color as landmark_color
 from .scenario import scenario_names as scenario_names
 

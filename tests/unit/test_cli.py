@@ -35,3 +35,29 @@ def test_each_command_has_help(name: str) -> None:
     )
     assert out.returncode == 0, out.stderr
     assert "usage" in out.stdout.lower()
+
+
+def test_package_warnings_are_one_plain_line(tmp_path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A scenario's misspelt key is said as the errors are: command, file, field, no source
+    line of the package; the error that follows still ends the command cleanly."""
+    import json
+    import warnings
+
+    from nao_teach.sim.scenario import load_scenario
+
+    d = load_scenario("aisl_lab").to_dict()
+    d["landmark"] = d.pop("landmarks")
+    d["obstacles"][0]["radius"] = -0.1
+    p = tmp_path / "typo.json"
+    p.write_text(json.dumps(d))
+    with warnings.catch_warnings():
+        warnings.simplefilter("default")
+        before = warnings.showwarning
+        rc = cli.main(["demo", "--scenario", str(p), "--out", str(tmp_path / "out")])
+        assert warnings.showwarning is before  # main puts back what it found
+    err = capsys.readouterr().err.splitlines()
+    assert rc != 0
+    assert err[0] == (
+        f"nao-teach demo: warning: {p}: landmark: unknown key, ignored (did you mean 'landmarks'?)"
+    ), err
+    assert err[1].startswith(f"nao-teach demo: {p}: obstacles[0].radius: must be > 0"), err

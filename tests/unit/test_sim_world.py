@@ -18,6 +18,7 @@ from nao_teach.sim.world import (
     ROBOT_RADIUS,
     Scenario,
     ScenarioError,
+    ScenarioWarning,
     World,
     landmark_color,
     load_scenario,
@@ -80,6 +81,44 @@ def test_design_example_dict_and_path_load(tmp_path):
     # round trip through to_dict
     sc3 = load_scenario(sc.to_dict())
     assert sc3.landmarks == sc.landmarks and sc3.obstacles == sc.obstacles
+
+
+def test_shipped_and_round_tripped_scenarios_have_no_unknown_keys(recwarn):
+    for n in scenario_names():
+        load_scenario(load_scenario(n).to_dict())
+    load_scenario(BASE)
+    assert not [w for w in recwarn if issubclass(w.category, ScenarioWarning)]
+
+
+@pytest.mark.parametrize(
+    ("mutate", "said"),
+    [
+        (
+            lambda d: d.update(landmark=d.pop("landmarks")),
+            "landmark: unknown key, ignored (did you mean 'landmarks'?)",
+        ),
+        (
+            lambda d: d["obstacles"][0].update(moveable=True),
+            "obstacles[0].moveable: unknown key, ignored (did you mean 'movable'?)",
+        ),
+        (
+            lambda d: d["landmarks"][0].update(colour=[1, 2, 3]),
+            "landmarks[0].colour: unknown key, ignored (did you mean 'color'?)",
+        ),
+        (lambda d: d["robot"].update(pose=[0, 0, 0]), "robot.pose: unknown key, ignored"),
+    ],
+)
+def test_unknown_keys_load_with_a_warning_naming_file_and_field(tmp_path, mutate, said):
+    """A file of the format with more in it still loads (DESIGN §5), but a misspelt key,
+    which would silently leave out what it holds, is named."""
+    d = copy.deepcopy(BASE)
+    mutate(d)
+    p = tmp_path / "typo.json"
+    p.write_text(json.dumps(d))
+    with pytest.warns(ScenarioWarning) as got:
+        sc = load_scenario(p)
+    assert [str(w.message) for w in got] == [f"{p}: {said}"]
+    assert isinstance(sc, Scenario)
 
 
 def test_without_obstacles():
