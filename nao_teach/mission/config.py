@@ -188,9 +188,13 @@ class FilterSettings:
         wall seen by the laser updates the heading, given the room's wall directions (mod π;
         default: those of the scenario's walls). With a single landmark in view the heading is
         not observable and the walk's systematic curve drives the estimate off; a wall of known
-        direction pins it. ``sigma_wall`` [rad] is that measurement's noise (the longest wall of
-        a scan at 400 random poses of the simulator: 0.91 mrad rms in office, 0.66 in
-        aisl_lab, since walls are cut at their corners; 1.8 / 1.5 mrad before)
+        direction pins it. The scan's sharpest wall is used, with the standard error of its
+        own line fit (:func:`~nao_teach.perception.scan.wall_directions`: 0.3–0.9 mrad in the
+        simulator, calibrated there to within 14 %), or ``sigma_wall`` [rad] where that is
+        larger: a floor for what the fit cannot see (a real wall is not a line; on a robot
+        10 mrad, :data:`ROBOT_NOISE`). Until the fifth session one constant 1 mrad was used:
+        too large for most walls (aisl_lab NEES 1.81 after the slip fix) and too small for the
+        worst quarter of them
     ekfslam : which filter runs: None/True (default) the package's one EKF-SLAM,
         :class:`~nao_teach.estimation.ekf_slam.EKFSLAM`, with a student's
         ``predict``/``update``/``add_landmark`` of ``MissionSteps`` plugged in through its
@@ -209,7 +213,7 @@ class FilterSettings:
     calibration_prior_m: float = 0.3
     wall_heading: bool = True
     wall_directions: tuple[float, ...] | None = None
-    sigma_wall: float = 0.001
+    sigma_wall: float = 0.0001
     ekfslam: bool | None = None
     fej: bool = False
 

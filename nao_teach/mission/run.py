@@ -239,10 +239,10 @@ class MissionRun:
             if meas.id is not None and st in ("updated", "initialised"):
                 self.seen_ids.add(meas.id)
                 self.last_seen_step[meas.id] = self.k
-        # Walls of known direction (Manhattan rooms): the longest one fixes the heading.
+        # Walls of known direction (Manhattan rooms): the sharpest one fixes the heading.
         if self.wall_dirs is not None and len(getattr(per, "walls", ())):
-            best = int(np.argmax(per.walls[:, 1]))
-            slam.observe_wall(float(per.walls[best, 0]), self.wall_dirs, cfg.sigma_wall)
+            alpha, _, sigma = per.walls[int(np.argmin(per.walls[:, 2]))].tolist()
+            slam.observe_wall(alpha, self.wall_dirs, max(sigma, cfg.sigma_wall))
         # Two or more landmarks this period fix the whole pose: learn the walk's bias.
         if slam.updates - n_upd >= 2:
             self.calib.learn(reading.delta, between(x_before, slam.pose))

@@ -518,15 +518,16 @@ class ScanPerception:
 
     ``landmarks``: :class:`LandmarkMeasurement` list (labelled ones, then ``id=None`` laser
     objects); ``obstacles`` (K, 2) [m, R] centres with ``obstacle_radii`` (K,) [m]; ``points``
-    (N, 2) the laser points used; ``walls`` (K, 2) rows ``[direction mod π [rad], length [m]]``
-    of straight wall pieces in R (:func:`~nao_teach.perception.scan.wall_directions`).
+    (N, 2) the laser points used; ``walls`` (K, 3) rows ``[direction mod π [rad], length [m],
+    σ of the direction [rad]]`` of straight wall pieces in R
+    (:func:`~nao_teach.perception.scan.wall_directions`).
     """
 
     landmarks: list[LandmarkMeasurement]
     obstacles: Array
     obstacle_radii: Array
     points: Array
-    walls: Array = field(default_factory=lambda: np.zeros((0, 2)))
+    walls: Array = field(default_factory=lambda: np.zeros((0, 3)))
 
 
 def known_radius_measurement(

@@ -371,9 +371,11 @@ def test_wall_directions_and_the_heading_update():
     a = np.pi / 2 - 0.1
     pts = np.stack([1.0 + t * np.cos(a), t * np.sin(a)], axis=1) + rng.normal(0, 0.003, (120, 2))
     w = wall_directions(pts, [np.arange(120)])
-    assert w.shape == (1, 2)
+    assert w.shape == (1, 3)
     assert w[0, 0] == pytest.approx((a + np.pi / 2) % np.pi - np.pi / 2, abs=0.01)
     assert w[0, 1] == pytest.approx(1.2, abs=0.05)
+    # σ of the direction: the noise across the wall (0.003 m) over sqrt(Σ t²), to 20 %
+    assert w[0, 2] == pytest.approx(0.003 / np.sqrt(np.sum(t**2)), rel=0.2)
     corner = np.concatenate([pts[:60], pts[59] + np.stack([t[:60] + 0.6, 0 * t[:60]], axis=1)])
     assert len(wall_directions(corner, [np.arange(120)])) == 0  # a corner is not a wall
     # The heading update: estimate θ = 0 with σ 0.1, the wall says θ = 0.1 (walls at 0, π/2).

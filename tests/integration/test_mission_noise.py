@@ -131,29 +131,40 @@ def test_q_slip_matches_the_simulated_walk():
     np.testing.assert_allclose(np.std(tens, axis=0) / math.sqrt(10), q, rtol=0.25)
 
 
-def test_sigma_wall_matches_the_measured_wall_heading_error():
-    scen = load_scenario("office").without_obstacles()
+@pytest.mark.parametrize("name", ["office", "aisl_lab"])
+def test_wall_sigma_matches_the_wall_heading_error(name):
+    """The heading update's σ (the sharpest wall's own line-fit standard error, floored by
+    ``sigma_wall``) against the error it has, at 200 random poses: normalised, rms ≈ 1.
+
+    One constant σ could not pass both rooms: the walls' σ spread 0.3–0.9 mrad."""
+    scen = load_scenario(name).without_obstacles()
     cfg = MissionConfig()
     dirs = wall_directions_of(scen, cfg)
     session = SimSession(scen, seed=1)
     robot, sim = Robot(session), session.service("NaoTeachSim")
     rng = np.random.default_rng(0)
-    nu = []
-    while len(nu) < 200:  # the rms of 40 draws of this heavy-tailed error varies by ±30 %
-        X = np.array([rng.uniform(0.5, 7.5), rng.uniform(0.5, 5.5), rng.uniform(-np.pi, np.pi)])
-        if abs(X[0] - 4.5) < 0.4 and X[1] < 3.5:
+    lo, hi = (
+        scen.walls.reshape(-1, 2).min(axis=0) + 0.4,
+        scen.walls.reshape(-1, 2).max(axis=0) - 0.4,
+    )
+    z, sig = [], []
+    while len(z) < 200:  # the rms of 40 draws of this heavy-tailed error varies by ±30 %
+        X = np.array([*rng.uniform(lo, hi), rng.uniform(-np.pi, np.pi)])
+        if name == "office" and abs(X[0] - 4.5) < 0.4 and X[1] < 3.5:
             continue  # inside the partition wall
         session.backend.world.set_true_pose(X)
         session.sleep(0.1)
         per = perceive(robot.laser_scan().points, [], robot.mark_size, cfg)
         if not len(per.walls):
             continue
-        a = float(per.walls[int(np.argmax(per.walls[:, 1])), 0])
+        a, _, s = per.walls[int(np.argmin(per.walls[:, 2]))]
         th = float(np.asarray(sim.getTruePose())[2])
         cand = (dirs - a - th + math.pi / 2) % math.pi - math.pi / 2
-        nu.append(float(cand[np.argmin(np.abs(cand))]))
-    rms = float(np.sqrt(np.mean(np.square(nu))))
-    assert 0.6 * cfg.sigma_wall < rms < 1.5 * cfg.sigma_wall, rms
+        z.append(float(cand[np.argmin(np.abs(cand))]) / max(s, cfg.sigma_wall))
+        sig.append(s)
+    rms = float(np.sqrt(np.mean(np.square(z))))
+    assert 0.75 < rms < 1.35, rms
+    assert np.percentile(sig, 90) > 2 * np.percentile(sig, 10)  # σ varies: a constant is wrong
 
 
 def test_tracked_unlabelled_landmark_is_refitted_with_its_known_radius():
