@@ -190,11 +190,13 @@ class FilterSettings:
         not observable and the walk's systematic curve drives the estimate off; a wall of known
         direction pins it. The scan's sharpest wall is used, with the standard error of its
         own line fit (:func:`~nao_teach.perception.scan.wall_directions`: 0.3–0.9 mrad in the
-        simulator, calibrated there to within 14 %), or ``sigma_wall`` [rad] where that is
-        larger: a floor for what the fit cannot see (a real wall is not a line; on a robot
-        10 mrad, :data:`ROBOT_NOISE`). Until the fifth session one constant 1 mrad was used:
-        too large for most walls (aisl_lab NEES 1.81 after the slip fix) and too small for the
-        worst quarter of them
+        simulator) and ``sigma_wall`` [rad] added in quadrature: what the fit cannot see. In
+        the shipped rooms with their obstacles (300 random poses each) the fit alone leaves a
+        normalised error of rms 1.19 (aisl_lab) and 1.11 (office); 0.3 mrad makes it 1.04 and
+        0.92 (``tests/integration/test_mission_noise.py``). A real wall is not a line: on a
+        robot 10 mrad (:data:`ROBOT_NOISE`). Until the fifth session one constant 1 mrad was
+        used: too large for most walls (aisl_lab NEES 1.81 once Q's slip was right) and too
+        small for the worst quarter of them
     ekfslam : which filter runs: None/True (default) the package's one EKF-SLAM,
         :class:`~nao_teach.estimation.ekf_slam.EKFSLAM`, with a student's
         ``predict``/``update``/``add_landmark`` of ``MissionSteps`` plugged in through its
@@ -213,7 +215,7 @@ class FilterSettings:
     calibration_prior_m: float = 0.3
     wall_heading: bool = True
     wall_directions: tuple[float, ...] | None = None
-    sigma_wall: float = 0.0001
+    sigma_wall: float = 0.0003
     ekfslam: bool | None = None
     fej: bool = False
 

@@ -239,10 +239,11 @@ class MissionRun:
             if meas.id is not None and st in ("updated", "initialised"):
                 self.seen_ids.add(meas.id)
                 self.last_seen_step[meas.id] = self.k
-        # Walls of known direction (Manhattan rooms): the sharpest one fixes the heading.
+        # Walls of known direction (Manhattan rooms): the sharpest one fixes the heading, with
+        # its fit's σ and what the fit cannot see (sigma_wall) in quadrature.
         if self.wall_dirs is not None and len(getattr(per, "walls", ())):
             alpha, _, sigma = per.walls[int(np.argmin(per.walls[:, 2]))].tolist()
-            slam.observe_wall(alpha, self.wall_dirs, max(sigma, cfg.sigma_wall))
+            slam.observe_wall(alpha, self.wall_dirs, math.hypot(sigma, cfg.sigma_wall))
         # Two or more landmarks this period fix the whole pose: learn the walk's bias.
         if slam.updates - n_upd >= 2:
             self.calib.learn(reading.delta, between(x_before, slam.pose))

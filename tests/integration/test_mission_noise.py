@@ -133,8 +133,9 @@ def test_q_slip_matches_the_simulated_walk():
 
 @pytest.mark.parametrize("name", ["office", "aisl_lab"])
 def test_wall_sigma_matches_the_wall_heading_error(name):
-    """The heading update's σ (the sharpest wall's own line-fit standard error, floored by
-    ``sigma_wall``) against the error it has, at 200 random poses: normalised, rms ≈ 1.
+    """The heading update's σ (the sharpest wall's own line-fit standard error and
+    ``sigma_wall`` in quadrature) against the error it has, at 200 random poses: normalised,
+    rms ≈ 1.
 
     One constant σ could not pass both rooms: the walls' σ spread 0.3–0.9 mrad."""
     scen = load_scenario(name).without_obstacles()
@@ -160,7 +161,7 @@ def test_wall_sigma_matches_the_wall_heading_error(name):
         a, _, s = per.walls[int(np.argmin(per.walls[:, 2]))]
         th = float(np.asarray(sim.getTruePose())[2])
         cand = (dirs - a - th + math.pi / 2) % math.pi - math.pi / 2
-        z.append(float(cand[np.argmin(np.abs(cand))]) / max(s, cfg.sigma_wall))
+        z.append(float(cand[np.argmin(np.abs(cand))]) / math.hypot(s, cfg.sigma_wall))
         sig.append(s)
     rms = float(np.sqrt(np.mean(np.square(z))))
     assert 0.75 < rms < 1.35, rms
