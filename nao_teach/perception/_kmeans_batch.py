@@ -311,6 +311,17 @@ def _reseed_empty(X: Array, old: Array, sums: Array) -> Array:
     return new
 
 
+def _seeding_terms(XcT32: Array) -> tuple[Array, float]:
+    """``XaM32 = [−2(X − c), ‖X − c‖²]`` (n, d+1) from ``XcT32`` and the rounding allowance tau
+    of :func:`kmeans_plus_plus` (they depend on the points only)."""
+    XaM32 = np.empty_like(XcT32)
+    d = XcT32.shape[0] - 1
+    np.multiply(XcT32[:d], -2.0, out=XaM32[:d])
+    np.einsum("ij,ij->j", XcT32[:d], XcT32[:d], out=XaM32[d], optimize=False)
+    tau = 8.0 * _EPS32 * float(np.maximum.reduce(XaM32[d]))
+    return XaM32.T.copy(), tau
+
+
 def kmeans_plus_plus(X: Array, XcT32: Array, k: int, B: int, rng: np.random.Generator) -> Array:
     """Greedy k-means++ seeds (B, k, d) of B restarts in X's frame, drawn in float32.
 
@@ -320,16 +331,43 @@ def kmeans_plus_plus(X: Array, XcT32: Array, k: int, B: int, rng: np.random.Gene
     tau = 8 ε₃₂ max ‖x − c‖² (in D²) of a chosen mean get weight 0 against rounding; running
     out of other points is checked again in float64 before it is an error.
     """
-    XaM32 = np.empty_like(XcT32)
-    d = X.shape[1]
-    np.multiply(XcT32[:d], -2.0, out=XaM32[:d])
-    np.einsum("ij,ij->j", XcT32[:d], XcT32[:d], out=XaM32[d], optimize=False)
-    tau = 8.0 * _EPS32 * float(np.maximum.reduce(XaM32[d]))
+    XaM32, tau = _seeding_terms(XcT32)
     try:
-        return _kmeans_plus_plus(X, XcT32, XaM32.T.copy(), k, B, rng, tau=tau)
+        return _kmeans_plus_plus(X, XcT32, XaM32, k, B, rng, tau=tau)
     except ValueError:
         _, XaT, _, XaM = _prepare(X)
         return _kmeans_plus_plus(X, XaT, XaM, k, B, rng)
+
+
+def _setup(X: Array) -> tuple[Array, Array, Array, float, Array, Array]:
+    """What every fit of the points X (n, d) starts from, whatever k and the seeds.
+
+    Returns
+    -------
+    XaT : (d+1, n) ``[X, 1]ᵀ``; Xa : its transpose (a view)
+    mu : (d,) the mean of X; scale : the mean variance of the coordinates (scikit-learn's tol
+    scale); XcT32 : (d+1, n) ``[X − mu, 1]ᵀ`` in float32; Xc32 : (n, d+1) its transpose, C order
+    """
+    n, d = X.shape
+    XaT = np.empty((d + 1, n))  # [X, 1]ᵀ
+    XT = XaT[:d]
+    XT[...] = X.T
+    XaT[d] = 1.0
+    Xa = XaT.T
+    # Σ[x, 1][x, 1]ᵀ: the mean variance of the coordinates (scikit-learn's tol scale) from
+    # the sums and sums of squares, in one product.
+    G = XaT @ Xa
+    mu = G[d, :d] / n
+    scale = max(float(np.trace(G[:d, :d]) / n - mu @ mu) / d, 0.0)
+    # The rounds run in float32, on the points relative to their mean (so that rounding is
+    # relative to the extent of the data, not to its distance from the origin): they only
+    # compare distances (eq. 7) and average points (eq. 8), and half-width arrays halve the
+    # time of every pass of the batch. A point within ~1e-7 × extent² (in ‖x − m‖²) of the
+    # bisector of two means may go to either. The winner is finished in float64 (_fit_from).
+    XcT32 = np.empty((d + 1, n), dtype=np.float32)
+    np.subtract(XT, mu[:, None], out=XcT32[:d], casting="same_kind")
+    XcT32[d] = 1.0
+    return XaT, Xa, mu, scale, XcT32, XcT32.T.copy()
 
 
 def fit(
@@ -353,29 +391,60 @@ def fit(
     -------
     means (k, d), labels (n,), inertia, n_iter of the restart with the least inertia.
     """
-    n, d = X.shape
-    XaT = np.empty((d + 1, n))  # [X, 1]ᵀ
-    XT = XaT[:d]
-    XT[...] = X.T
-    XaT[d] = 1.0
-    Xa = XaT.T
-    # Σ[x, 1][x, 1]ᵀ: the mean variance of the coordinates (scikit-learn's tol scale) from
-    # the sums and sums of squares, in one product.
-    G = XaT @ Xa
-    mu = G[d, :d] / n
-    scale = max(float(np.trace(G[:d, :d]) / n - mu @ mu) / d, 0.0)
-    limit = max(tol, 1e-15) * scale
-    # The rounds run in float32, on the points relative to their mean (so that rounding is
-    # relative to the extent of the data, not to its distance from the origin): they only
-    # compare distances (eq. 7) and average points (eq. 8), and half-width arrays halve the
-    # time of every pass of the batch. A point within ~1e-7 × extent² (in ‖x − m‖²) of the
-    # bisector of two means may go to either. The winner is finished in float64 below.
-    XcT32 = np.empty((d + 1, n), dtype=np.float32)
-    np.subtract(XT, mu[:, None], out=XcT32[:d], casting="same_kind")
-    XcT32[d] = 1.0
-    Xc32 = XcT32.T.copy()
+    prep = _setup(X)
     if init is None:
-        init = kmeans_plus_plus(X, XcT32, k, n_init, rng)  # (B, k, d)
+        init = kmeans_plus_plus(X, prep[4], k, n_init, rng)  # (B, k, d)
+    return _fit_from(X, prep, k, init, max_iter, tol)
+
+
+def fit_ks(
+    X: Array, ks: list[int], n_init: int, max_iter: int, tol: float, seed: int
+) -> list[tuple[Array, NDArray[np.intp], float, int]]:
+    """``[fit(X, k, None, n_init, max_iter, tol, np.random.default_rng(seed)) for k in ks]``,
+    the same numbers, with the work the fits share done once (choosing k tries several).
+
+    The fits share their set-up (:func:`_setup`) and their k-means++ seeds: from the same seed,
+    the seeds of k means are the first k of those of more means whenever both draw the same
+    number of candidates a mean (``2 + int(ln k)``: the same for k = 3 … 7): seeding is greedy,
+    each mean chosen from the ones before it and the same random numbers, so one seeding for
+    the largest k of such a group serves them all. When it runs out of distinct points (the
+    float32 check that the float64 one then confirms or not), every fit of the group draws
+    its own seeds, as :func:`fit` does.
+    """
+    prep = _setup(X)
+    XcT32 = prep[4]
+    XaM32, tau = _seeding_terms(XcT32)
+    seeds: dict[int, Array | None] = {}
+    groups: dict[int, list[int]] = {}
+    for k in ks:
+        groups.setdefault(2 + int(math.log(k)), []).append(k)
+    for L, group in groups.items():
+        rng = np.random.default_rng(seed)
+        try:
+            big = _kmeans_plus_plus(X, XcT32, XaM32, max(group), n_init, rng, L, tau)
+        except ValueError:  # out of distinct points: each fit finds out (or not) by itself
+            big = None
+        for k in group:
+            seeds[k] = None if big is None else big[:, :k]
+    out = []
+    for k in ks:
+        init = seeds[k]
+        if init is None:
+            init = kmeans_plus_plus(X, XcT32, k, n_init, np.random.default_rng(seed))
+        out.append(_fit_from(X, prep, k, init, max_iter, tol))
+    return out
+
+
+def _fit_from(
+    X: Array, prep: tuple, k: int, init: Array, max_iter: int, tol: float
+) -> tuple[Array, NDArray[np.intp], float, int]:
+    """:func:`fit` from its set-up ``prep`` (:func:`_setup`) and the starting means ``init``
+    (B, k, d): Lloyd's rounds in float32, the best restart finished in float64."""
+    XaT, Xa, mu, scale, XcT32, Xc32 = prep
+    d = X.shape[1]
+    n = X.shape[0]
+    XT = XaT[:d]
+    limit = max(tol, 1e-15) * scale
     means, prev, n_iter = _lloyd(X, Xc32, XcT32, init, max_iter, limit, mu)
     B = means.shape[0]
     if B > 1:

@@ -696,13 +696,34 @@ def choose_k(
     if D.max() <= object_size:
         return 1
     best_k, best_s = 1, -np.inf
+    tried = [k for k in ks if 2 <= k < n_distinct]
     with warnings.catch_warnings():  # a re-seeded cluster is fine while exploring k
         warnings.simplefilter("ignore", EmptyClusterWarning)
-        for k in ks:
-            if k < 2 or k >= n_distinct:
-                continue
-            km = KMeans(k, n_init=n_init, random_state=random_state).fit(X)
-            s = silhouette_score(X, km.labels_, D)
+        for k, labels in zip(tried, _labels_of_each_k(X, tried, n_init, random_state), strict=True):
+            s = silhouette_score(X, labels, D)
             if s > best_s:
                 best_k, best_s = k, s
     return best_k if best_s >= min_silhouette else 1
+
+
+def _labels_of_each_k(X: Array, ks: list[int], n_init: int, random_state: Seed) -> list:
+    """``KMeans(k, n_init=n_init, random_state=random_state).fit(X).labels_`` for each k of
+    ``ks`` (each fit from its own ``default_rng(random_state)``).
+
+    With an integer seed and finite points, the batch kernel's :func:`_kmeans_batch.fit_ks`
+    gives the same labels with the work the fits share done once (their set-up and k-means++
+    seeds); otherwise (a Generator's stream goes on from fit to fit, bad input must meet
+    ``fit``'s checks) the estimator fits one k after the other.
+    """
+    fast = (
+        type(random_state) is int
+        and type(n_init) is int
+        and n_init >= 1
+        and len(ks) > 1
+        and bool(np.isfinite(X).all())
+    )
+    if not fast:
+        return [KMeans(k, n_init=n_init, random_state=random_state).fit(X).labels_ for k in ks]
+    km = KMeans(ks[0], n_init=n_init, random_state=random_state)  # the defaults it would use
+    runs = _kmeans_batch.fit_ks(X, ks, n_init, int(km.max_iter), float(km.tol), random_state)
+    return [labels for _, labels, _, _ in runs]

@@ -385,6 +385,59 @@ def test_seeding_close_points_is_not_too_few_distinct():
     assert km.inertia_ == pytest.approx(0.0, abs=1e-20)
 
 
+def _one_at_a_time(X, ks, n_init, seed):
+    return [KMeans(k, n_init=n_init, random_state=seed).fit(X) for k in ks]
+
+
+@pytest.mark.parametrize("seed", [0, 3])
+def test_fits_of_several_k_sharing_seeds_are_the_fits_one_at_a_time(seed):
+    """choose_k's fits (_kmeans_batch.fit_ks: one set-up, one k-means++ seeding for the k that
+    draw as many candidates) give each fit's means, labels, inertia and rounds bit for bit."""
+    rng = np.random.default_rng(seed)
+    n_compared = 0
+    for trial in range(12):
+        X = laser_like(rng, rng.uniform(-2.0, 2.0, (int(rng.integers(1, 6)), 2)), n=25)
+        ks = [2, 3, 4, 5, 6] if trial % 2 else [3, 4, 5]
+        got = _kmeans_batch.fit_ks(X, ks, 3, 100, 1e-4, seed)
+        for k, km, (mean, labels, inertia_, n_iter) in zip(
+            ks, _one_at_a_time(X, ks, 3, seed), got, strict=True
+        ):
+            assert np.array_equal(labels, km.labels_), (trial, k)
+            assert np.array_equal(mean, km.cluster_centers_), (trial, k)
+            assert inertia_ == km.inertia_ and n_iter == km.n_iter_, (trial, k)
+            n_compared += 1
+    assert n_compared == 6 * 5 + 6 * 3
+
+
+def test_fits_of_several_k_when_the_points_run_out():
+    """Six distinct points, k up to 6: the shared seeding of k = 3 … 6 runs out of points in
+    float32 (each fit then seeds itself, with its float64 retry) and still gives each fit's
+    numbers."""
+    X = np.array([[3.0, 4.0], [3.0001, 4.0], [3.0, 4.0001], [3.0001, 4.0001], [1, 1], [1, 1.2]])
+    ks = [2, 3, 4, 5, 6]
+    with warnings.catch_warnings():  # a cluster re-seeded on so few points
+        warnings.simplefilter("ignore", EmptyClusterWarning)
+        got = _kmeans_batch.fit_ks(X, ks, 2, 100, 1e-4, 0)
+        one = _one_at_a_time(X, ks, 2, 0)
+    for km, (mean, labels, inertia_, _) in zip(one, got, strict=True):
+        assert np.array_equal(labels, km.labels_) and np.array_equal(mean, km.cluster_centers_)
+        assert inertia_ == km.inertia_
+
+
+def test_choose_k_with_a_generator_fits_one_k_after_the_other():
+    """A Generator's stream goes on from fit to fit: choose_k then fits k after k as before
+    (the same answer as the loop over KMeans from that Generator)."""
+    X = laser_like(np.random.default_rng(4), [(1.0, 0.2), (1.05, 0.35), (2.0, -1.0)], n=20)
+    rng_a, rng_b = np.random.default_rng(9), np.random.default_rng(9)
+    want = [
+        silhouette_score(X, KMeans(k, n_init=3, random_state=rng_a).fit(X).labels_)
+        for k in (2, 3, 4)
+    ]
+    best = 2 + int(np.argmax(want))
+    got = choose_k(X, range(2, 5), object_size=0.0, n_init=3, random_state=rng_b)
+    assert got == (best if max(want) >= 0.5 else 1)
+
+
 # ------------------------------------------------ the readable loop beside the batched kernel
 
 
