@@ -208,15 +208,23 @@ def _known_radius_center(
     JR = np.empty((3, n))
     D = np.empty((2, n))
     C = np.empty((2, 1))  # the centre as a column (set in place: no array built per round)
-    dist = JR[2]
+    # the views each round works on, made once (a view costs as much as a small ufunc call)
+    dist, J, JRT, D0, D1 = JR[2], JR[:2], JR.T, D[0], D[1]
+    subtract, hypot, maximum, divide, matmul = (
+        np.subtract,
+        np.hypot,
+        np.maximum,
+        np.divide,
+        np.matmul,
+    )
     for _ in range(iterations if n >= 2 else 0):
         C[0, 0], C[1, 0] = cx, cy
-        np.subtract(XY, C, out=D)
-        np.hypot(D[0], D[1], out=dist)
-        np.maximum(dist, 1e-12, out=dist)
-        np.divide(D, dist, out=JR[:2])  # −J: the sign cancels in JᵀJ and in s
+        subtract(XY, C, out=D)
+        hypot(D0, D1, out=dist)
+        maximum(dist, 1e-12, out=dist)
+        divide(D, dist, out=J)  # −J: the sign cancels in JᵀJ and in s
         dist -= radius  # JR[2] is now the residual
-        (a, b, gx), (_, d, gy) = (JR[:2] @ JR.T).tolist()
+        (a, b, gx), (_, d, gy) = matmul(J, JRT).tolist()
         det = a * d - b * b
         if abs(det) < 1e-18:
             break  # one point or all on one ray: keep the start

@@ -411,8 +411,10 @@ def _sum_rows(p: Array) -> Array:
 def _straight_wall(pts: Array, length: float) -> tuple[float, float] | None:
     """``(angle mod π, length)`` of a long enough segment's points (n, 2) [m] when they are
     straight (:func:`wall_directions`), else None."""
-    c = pts - _sum_rows(pts) / len(pts)  # .mean's value, without its call overhead
-    (a, b), (_, d) = (c.T @ c / len(c)).tolist()
+    n = len(pts)
+    c = pts - _sum_rows(pts) / n  # .mean's value, without its call overhead
+    (a, b), (_, d) = (c.T @ c).tolist()
+    a, b, d = a / n, b / n, d / n  # the scatter over n, as floats (the same divisions)
     # the 2 × 2 scatter's eigen-decomposition in closed form: the smaller eigenvalue (the
     # variance across the principal line) and the principal direction ½ atan2(2b, a − d)
     w0 = 0.5 * (a + d) - math.hypot(0.5 * (a - d), b)
