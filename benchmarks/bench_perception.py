@@ -9,6 +9,9 @@
   marks → measurements, obstacles, walls) on the mission's own scans: every period of one
   closed-loop mission on aisl_lab and on office (seed 0), median and mean per period beside
   the 100 ms control period.
+* The choice of k on the mission's own inputs (``choose_k`` as the mission's perception calls
+  it on office scans without camera counts): its fits sharing one set-up and one k-means++
+  seeding, beside the same fits one k after the other (the same answers; goal ≥ 1.2×).
 * Camera recognition ``recognise`` on 160×120 and 320×240 rendered images.
 * Intel lab: segmentation + k-means over all 910 real scans; the median displacement of matched
   object centres between consecutive scans after compensating the pose change (corrected poses;
@@ -295,6 +298,87 @@ def bench_mission_perceive(quick: bool) -> list[Result]:
     return out
 
 
+def _mission_choose_k_inputs(quick: bool) -> list[tuple]:
+    """``choose_k``'s arguments, each time the mission's perception asks it (office, seed 0)."""
+    from nao_teach.mission import MissionSteps
+    from nao_teach.perception import fusion
+
+    readings, sizes, cfg = _mission_readings("office", 150 if quick else None)
+    calls, choose = [], fusion.choose_k
+
+    def recording(X, ks, **kw):
+        calls.append((np.array(X), list(ks), kw))
+        return choose(X, ks, **kw)
+
+    fusion.choose_k = recording
+    try:
+        perceive_step = MissionSteps().perceive
+        for r in readings:
+            perceive_step(r.points, r.marks, sizes.__getitem__, cfg)
+    finally:
+        fusion.choose_k = choose
+    return calls
+
+
+def bench_choose_k(quick: bool) -> list[Result]:
+    """``choose_k`` on the mission's inputs beside its fits one k after the other (CPU time)."""
+    from nao_teach.perception.kmeans import (
+        EmptyClusterWarning,
+        _n_distinct,
+        choose_k,
+        silhouette_score,
+        squared_distances,
+    )
+
+    calls = _mission_choose_k_inputs(quick)
+    if not calls:
+        return [Result(name="choose_k on the mission's office scans", value=float("nan"))]
+
+    def one_at_a_time(X, ks, object_size, n_init, random_state):
+        # choose_k as it was: every k fitted from scratch (same skips, same rule)
+        D = np.sqrt(squared_distances(X, X))
+        if D.max() <= object_size:
+            return 1
+        best_k, best_s = 1, -np.inf
+        n_distinct = _n_distinct(X, at_least=max(ks) + 1)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", EmptyClusterWarning)
+            for k in ks:
+                if 2 <= k < n_distinct:
+                    labels = KMeans(k, n_init=n_init, random_state=random_state).fit(X).labels_
+                    s = silhouette_score(X, labels, D)
+                    if s > best_s:
+                        best_k, best_s = k, s
+        return best_k if best_s >= 0.5 else 1
+
+    ours = [choose_k(X, ks, **kw) for X, ks, kw in calls]
+    same = ours == [one_at_a_time(X, ks, **kw) for X, ks, kw in calls]
+    repeat = 3 if quick else 5
+    blocks = {"ours": [], "peer": []}
+    for _ in range(repeat):  # alternating blocks: both sides see the same load
+        blocks["peer"].append(
+            _median_cpu(lambda: [one_at_a_time(X, ks, **kw) for X, ks, kw in calls], 1)
+        )
+        blocks["ours"].append(
+            _median_cpu(lambda: [choose_k(X, ks, **kw) for X, ks, kw in calls], 1)
+        )
+    t_ours = statistics.median(blocks["ours"]) / len(calls)
+    t_peer = statistics.median(blocks["peer"]) / len(calls)
+    return [
+        Result(
+            name="choose_k on the mission's office scans",
+            value=t_ours,
+            peer="its fits one k after the other",
+            peer_value=t_peer,
+            ratio=t_peer / t_ours,
+            goal=">= 1.2x",
+            met=same and t_peer / t_ours >= 1.2,
+            note=f"{len(calls)} calls (CPU time per call, median of {repeat} alternating "
+            f"blocks); answers {'the same' if same else 'DIFFER'}",
+        )
+    ]
+
+
 def bench_vision(quick: bool) -> list[Result]:
     sensors, world = _sim()
     sc = world.load_scenario("aisl_lab")
@@ -364,6 +448,7 @@ def run(quick: bool = False) -> list[Result]:
         *bench_kmeans(quick),
         *bench_perceive(quick),
         *bench_mission_perceive(quick),
+        *bench_choose_k(quick),
         *bench_vision(quick),
         *bench_intel(quick),
     ]
