@@ -208,8 +208,10 @@ def _known_radius_center(
     JR = np.empty((3, n))
     D = np.empty((2, n))
     C = np.empty((2, 1))  # the centre as a column (set in place: no array built per round)
-    # the views each round works on, made once (a view costs as much as a small ufunc call)
+    # the views each round works on, made once (a view costs as much as a small ufunc call),
+    # and its two constants as 0-d float64 arrays (a Python float is converted at every call)
     dist, J, JRT, D0, D1 = JR[2], JR[:2], JR.T, D[0], D[1]
+    tiny, rho = np.array(1e-12), np.array(float(radius))
     subtract, hypot, maximum, divide, matmul = (
         np.subtract,
         np.hypot,
@@ -221,9 +223,9 @@ def _known_radius_center(
         C[0, 0], C[1, 0] = cx, cy
         subtract(XY, C, out=D)
         hypot(D0, D1, out=dist)
-        maximum(dist, 1e-12, out=dist)
+        maximum(dist, tiny, out=dist)
         divide(D, dist, out=J)  # −J: the sign cancels in JᵀJ and in s
-        dist -= radius  # JR[2] is now the residual
+        subtract(dist, rho, out=dist)  # JR[2] is now the residual
         (a, b, gx), (_, d, gy) = matmul(J, JRT).tolist()
         det = a * d - b * b
         if abs(det) < 1e-18:
