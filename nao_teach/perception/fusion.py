@@ -11,6 +11,7 @@ detections → (landmark measurements, obstacles). Pure numpy + scipy.
 from __future__ import annotations
 
 import functools
+import itertools
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -389,7 +390,7 @@ def _scan_objects(
     else:
         labels = KMeans(k, n_init=cfg.n_init, random_state=cfg.seed).fit(pts).labels_
     if labels is seg_of:  # the clusters are the segments: contiguous runs of pts (checked)
-        stops = np.cumsum(lengths).tolist()
+        stops = list(itertools.accumulate(lengths))  # a few ints: no array round trip
         groups = [pts[a:b] for a, b in zip([0, *stops[:-1]], stops, strict=True)]
     else:
         means = None
@@ -610,6 +611,26 @@ def _perception_config(cfg: LaserSettings) -> PerceptionConfig:
     return PerceptionConfig(max_object_size=cfg.max_object_size, objects=cfg.objects)
 
 
+#: ``(settings, their PerceptionConfig)`` of the last call: a mission passes the same settings
+#: object every period, and hashing a nested frozen dataclass for the cache costs microseconds
+_LAST_PERCEPTION_CONFIG: tuple[LaserSettings | None, PerceptionConfig | None] = (None, None)
+
+
+def _perception_config_of(cfg: LaserSettings) -> PerceptionConfig:
+    """:func:`_perception_config` (uncached for unhashable settings), the same object again
+    for the same settings object."""
+    global _LAST_PERCEPTION_CONFIG
+    last, pcfg = _LAST_PERCEPTION_CONFIG
+    if last is cfg and pcfg is not None:
+        return pcfg
+    try:
+        pcfg = _perception_config(cfg)
+    except TypeError:  # settings holding a list somewhere: not hashable, not cached
+        pcfg = _perception_config.__wrapped__(cfg)
+    _LAST_PERCEPTION_CONFIG = (cfg, pcfg)
+    return pcfg
+
+
 def _camera_only(detections: Sequence[Detection], cfg: LaserSettings) -> list[LandmarkMeasurement]:
     """No laser: a measurement per detection that knows its range (from the mark's size)."""
     out = []
@@ -658,10 +679,7 @@ def perceive_points(
     if not len(P):
         return ScanPerception(_camera_only(dets, cfg), np.zeros((0, 2)), np.zeros(0), P)
     scan = _scan_of_points(P)
-    try:
-        pcfg = _perception_config(cfg)
-    except TypeError:  # settings holding a list somewhere: not hashable, not cached
-        pcfg = _perception_config.__wrapped__(cfg)
+    pcfg = _perception_config_of(cfg)
     bounds = _segment_bounds(scan, pcfg.segment)
     ends = _segment_ends(scan.points, bounds)
     walls = _wall_directions(scan.points, bounds, ends)
