@@ -212,21 +212,14 @@ def _known_radius_center(
     # and its two constants as 0-d float64 arrays (a Python float is converted at every call)
     dist, J, JRT, D0, D1 = JR[2], JR[:2], JR.T, D[0], D[1]
     tiny, rho = np.array(1e-12), np.array(float(radius))
-    subtract, hypot, maximum, divide, matmul = (
-        np.subtract,
-        np.hypot,
-        np.maximum,
-        np.divide,
-        np.matmul,
-    )
     for _ in range(iterations if n >= 2 else 0):
         C[0, 0], C[1, 0] = cx, cy
-        subtract(XY, C, out=D)
-        hypot(D0, D1, out=dist)
-        maximum(dist, tiny, out=dist)
-        divide(D, dist, out=J)  # −J: the sign cancels in JᵀJ and in s
-        subtract(dist, rho, out=dist)  # JR[2] is now the residual
-        (a, b, gx), (_, d, gy) = matmul(J, JRT).tolist()
+        np.subtract(XY, C, out=D)
+        np.hypot(D0, D1, out=dist)
+        np.maximum(dist, tiny, out=dist)
+        np.divide(D, dist, out=J)  # −J: the sign cancels in JᵀJ and in s
+        np.subtract(dist, rho, out=dist)  # JR[2] is now the residual
+        (a, b, gx), (_, d, gy) = (J @ JRT).tolist()
         det = a * d - b * b
         if abs(det) < 1e-18:
             break  # one point or all on one ray: keep the start
