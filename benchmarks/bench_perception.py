@@ -21,6 +21,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import os
 import statistics
 import time
@@ -248,6 +249,7 @@ def bench_perceive(quick: bool) -> list[Result]:
     ]
 
 
+@functools.lru_cache(maxsize=4)  # one mission per scenario for the benchmarks that read it
 def _mission_readings(name: str, max_steps: int | None = None):
     """The mission's own inputs of perception: every period's reading of one mission."""
     from nao_teach.mission import MissionConfig, MissionRun
