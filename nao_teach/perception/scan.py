@@ -420,7 +420,8 @@ def _straight_wall(pts: Array, length: float) -> tuple[float, float, float] | No
     [m] when they are straight (:func:`wall_directions`), else None."""
     n = len(pts)
     c = pts - _sum_rows(pts) / n  # .mean's value, without its call overhead
-    (a, b), (_, d) = (c.T @ c / n).tolist()
+    (a, b), (_, d) = (c.T @ c).tolist()
+    a, b, d = a / n, b / n, d / n  # the scatter over n, as floats (the same divisions)
     # the 2 × 2 scatter's eigen-decomposition in closed form: the eigenvalues across (w0) and
     # along (w1) the principal line, and its direction ½ atan2(2b, a − d)
     half = math.hypot(0.5 * (a - d), b)
