@@ -3,9 +3,12 @@
 For each of (wall_heading, fej) in {off, on}²: 20 seeds of ``run_mission`` on ``office``
 without its obstacles; the mean NEES over the seeds against the two-sided 95 % χ² band of an
 average of 3-dof NEES, the share of seeds whose true final position is within 0.10 m of the
-goal, the median and worst goal error and the mean estimation RMSE. Not a ``bench_*`` file:
-80 missions take ~6 CPU minutes. ``python benchmarks/mission_fej.py [n_seeds] [--no-wall]
-[--known-map]`` (``--no-wall``: only the tour without wall-heading updates, half the time).
+goal, the median and worst goal error and the mean estimation RMSE, and the NEES split into the
+heading's part (1 dof) and the position's given the heading (2 dof,
+:func:`~nao_teach.estimation.stats.pose_nees_parts`), which says which part is over-confident.
+Not a ``bench_*`` file: 80 missions take ~6 CPU minutes.
+``python benchmarks/mission_fej.py [n_seeds] [--no-wall] [--known-map]`` (``--no-wall``: only the
+tour without wall-heading updates, half the time).
 
 ``--known-map``: an information bound. The same missions, but the filter starts with every
 landmark at its true position with no uncertainty (in the state, so that unlabelled laser
@@ -26,6 +29,7 @@ from scipy.stats import chi2
 
 from nao_teach.estimation import ekf_slam
 from nao_teach.estimation.ekf_slam import FilterSteps
+from nao_teach.estimation.stats import pose_nees_parts
 from nao_teach.mission import MissionConfig, MissionRun
 from nao_teach.naoqi.services import SimSession
 from nao_teach.sim.world import load_scenario
@@ -98,7 +102,10 @@ def _mission(scen, seed: int, cfg: MissionConfig, known_map: bool, oc: bool = Fa
         )
     while run.step():
         pass
-    m = run.finish().metrics
+    r = run.finish()
+    m = dict(r.metrics)
+    head, pos = pose_nees_parts(r.true_path - r.est_path, r.est_cov)
+    m["nees_heading"], m["nees_position_given_heading"] = float(head.mean()), float(pos.mean())
     session.close()
     return m
 
@@ -115,13 +122,15 @@ def measure(
     for wall in walls:
         for fej in (True,) if oc else (False, True):
             t0 = time.process_time()
-            nees, goal, rmse = [], [], []
+            nees, goal, rmse, head, pos = [], [], [], [], []
             for seed in range(n_seeds):
                 cfg = MissionConfig(wall_heading=wall, fej=fej)
                 m = _mission(scen, seed, cfg, known_map, oc)
                 nees.append(m["nees_mean"])
                 goal.append(m["goal_error_m"])
                 rmse.append(m["estimation_rmse_m"])
+                head.append(m["nees_heading"])
+                pos.append(m["nees_position_given_heading"])
             out.append(
                 {
                     "wall_heading": wall,
@@ -131,6 +140,9 @@ def measure(
                     "nees_mean": float(np.mean(nees)),
                     "band": [float(lo), float(hi)],
                     "inside": bool(lo <= np.mean(nees) <= hi),
+                    # the NEES split (stats.pose_nees_parts): χ²(1) and χ²(2) means if consistent
+                    "nees_heading": float(np.mean(head)),
+                    "nees_position_given_heading": float(np.mean(pos)),
                     "within_0.10_m": float(np.mean(np.array(goal) <= 0.10)),
                     "goal_median_m": float(np.median(goal)),
                     "goal_max_m": float(np.max(goal)),

@@ -29,6 +29,7 @@ __all__ = [
     "nees",
     "nis",
     "pose_nees",
+    "pose_nees_parts",
     "fraction_inside",
 ]
 
@@ -171,22 +172,52 @@ def pose_nees(err: ArrayLike, cov: ArrayLike) -> Array:
         naming ``err`` or ``cov`` on a shape mismatch, NaN/inf, or a covariance that is not
         positive definite (with the index of the first bad one).
     """
+    w = _whitened_pose_errors(err, cov, (0, 1, 2), "pose_nees")
+    return np.einsum("ni,ni->n", w, w)
+
+
+def pose_nees_parts(err: ArrayLike, cov: ArrayLike) -> tuple[Array, Array]:
+    """:func:`pose_nees` split into the heading's part and the position's given the heading.
+
+    ``eᵀ P⁻¹ e = e_θ² / P_θθ + (e_p − m)ᵀ C⁻¹ (e_p − m)``, with ``m = P_pθ e_θ / P_θθ`` and
+    ``C = P_pp − P_pθ P_θp / P_θθ`` (the position's error and covariance conditioned on the
+    heading's): χ²(1) and χ²(2) for a consistent filter. In SLAM the second is where the
+    linearised lever from a landmark (a heading error moves the position along a line, where the
+    truth moves it on an arc) shows: the pose NEES of an over-confident run says which part
+    is over-confident.
+
+    Parameters and errors as :func:`pose_nees`.
+
+    Returns
+    -------
+    heading (N,), position given heading (N,): they add up to :func:`pose_nees`.
+    """
+    w = _whitened_pose_errors(err, cov, (2, 0, 1), "pose_nees_parts")
+    return w[:, 0] ** 2, w[:, 1] ** 2 + w[:, 2] ** 2
+
+
+def _whitened_pose_errors(err: ArrayLike, cov: ArrayLike, order: tuple, fn: str) -> Array:
+    """``L⁻¹ e`` (N, 3) for the components in ``order``, ``L`` the Cholesky factor of the
+    covariance in that order (its first component is whitened alone, the later ones given
+    the earlier ones); the checks of :func:`pose_nees`, named after ``fn``."""
     e = np.array(err, dtype=float)
     C = np.asarray(cov, dtype=float)
     if e.ndim != 2 or e.shape[1] != 3:
-        raise ValueError(f"pose_nees: err must have shape (N, 3), got {e.shape}")
+        raise ValueError(f"{fn}: err must have shape (N, 3), got {e.shape}")
     if C.shape != (e.shape[0], 3, 3):
-        raise ValueError(f"pose_nees: cov must have shape ({e.shape[0]}, 3, 3), got {C.shape}")
+        raise ValueError(f"{fn}: cov must have shape ({e.shape[0]}, 3, 3), got {C.shape}")
     if not (np.isfinite(e).all() and np.isfinite(C).all()):
-        raise ValueError("pose_nees: err or cov has NaN/inf entries")
+        raise ValueError(f"{fn}: err or cov has NaN/inf entries")
     e[:, 2] = wrap_angle(e[:, 2])
+    if order != (0, 1, 2):
+        idx = list(order)
+        e, C = e[:, idx], C[:, idx][:, :, idx]
     try:
         L = np.linalg.cholesky(C)
     except np.linalg.LinAlgError:
         bad = next(i for i in range(len(C)) if np.linalg.eigvalsh(C[i])[0] <= 0.0)
-        raise ValueError(f"pose_nees: cov[{bad}] is not positive definite") from None
-    w = np.linalg.solve(L, e[..., None])[..., 0]
-    return np.einsum("ni,ni->n", w, w)
+        raise ValueError(f"{fn}: cov[{bad}] is not positive definite") from None
+    return np.linalg.solve(L, e[..., None])[..., 0]
 
 
 def fraction_inside(values: ArrayLike, lo: float, hi: float) -> float:

@@ -46,6 +46,37 @@ def test_pose_nees_equals_the_per_sample_nees_with_wrapped_heading():
         stats.pose_nees(e[:, :2], C)
 
 
+def test_pose_nees_parts_are_the_heading_and_the_position_given_it():
+    """By hand: the heading's part is e_θ²/P_θθ and the rest the conditional Gaussian's form;
+    the two add up to pose_nees, and a consistent sample gives χ²(1) and χ²(2) means."""
+    rng = np.random.default_rng(2)
+    N = 30
+    A = rng.normal(size=(N, 3, 3))
+    C = A @ np.transpose(A, (0, 2, 1)) + 0.1 * np.eye(3)
+    e = rng.normal(size=(N, 3))
+    head, pos = stats.pose_nees_parts(e, C)
+    np.testing.assert_allclose(head + pos, stats.pose_nees(e, C), rtol=1e-10)
+    np.testing.assert_allclose(head, e[:, 2] ** 2 / C[:, 2, 2], rtol=1e-12)
+    for i in range(N):
+        P = C[i]
+        m = P[:2, 2] * e[i, 2] / P[2, 2]
+        Cc = P[:2, :2] - np.outer(P[:2, 2], P[2, :2]) / P[2, 2]
+        assert pos[i] == pytest.approx(stats.nees(e[i, :2] - m, Cc), rel=1e-10)
+    # a lever: the position error follows the heading error along a line (P nearly singular)
+    # and the truth leaves that line by 3σ of its narrow direction: only the second part sees it
+    L = np.array([[1.0, 0.0, 2.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+    P = L @ np.diag([1e-6, 1e-2, 1e-2]) @ L.T
+    off = np.array([[2.0 * 0.1 + 3e-3, 0.0, 0.1]])
+    h1, p1 = stats.pose_nees_parts(off, P[None])
+    assert h1[0] == pytest.approx(1.0) and p1[0] == pytest.approx(9.0, rel=1e-6)
+    C0 = np.diag([0.04, 0.09, 0.01])
+    ok = rng.multivariate_normal(np.zeros(3), C0, size=4000)
+    h, p = stats.pose_nees_parts(ok, np.broadcast_to(C0, (4000, 3, 3)))
+    assert h.mean() == pytest.approx(1.0, abs=0.1) and p.mean() == pytest.approx(2.0, abs=0.15)
+    with pytest.raises(ValueError, match=r"pose_nees_parts: cov\[0\] is not positive definite"):
+        stats.pose_nees_parts(off, -P[None])
+
+
 def test_nees_of_a_consistent_gaussian_is_inside_its_band():
     rng = np.random.default_rng(4)
     C = np.diag([0.04, 0.09, 0.01])
