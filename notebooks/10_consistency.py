@@ -42,7 +42,7 @@ ex = setup("ex05_ekf_slam")  # your functions, ex.name(...), run your file as it
 
 # %%
 from nao_teach.estimation import EKFSLAM, SLAMSettings
-from nao_teach.estimation.stats import chi2_bounds, pose_nees
+from nao_teach.estimation.stats import chi2_bounds, pose_nees, pose_nees_parts
 from nao_teach.sim.outdoor import OutdoorScenario, run_slam, simulate
 
 scn = OutdoorScenario()
@@ -527,6 +527,27 @@ for name in ("textbook EKF", "FEJ EKF"):
     print(
         f"{name:12s}: over the last 100 steps of all runs, {np.mean(np.abs(e) > s2):.1%} of the "
         "heading errors lie outside the filter's own 2σ (honest: 4.6 %)"
+    )
+
+# %% [markdown]
+# ### Which part of the pose is over-confident?
+#
+# The pose NEES splits into two honest parts: the heading's own, $e_\theta^2 / P_{\theta\theta}$
+# (1 dof, mean 1 when consistent), and the position's *given* the heading (2 dof, mean 2): how
+# far the position error lies from where the heading error and $P$'s correlation put it
+# (`stats.pose_nees_parts`). The textbook filter's excess should be largest in the first part,
+# the heading's unobservable direction, and FEJ should shrink it most; the second is also what a
+# linearised lever from a landmark (a line, where the truth moves on an arc) can get wrong. The same split on the mission's
+# office tour is in `benchmarks/mission_fej.py`.
+
+# %%
+for name in ("textbook EKF", "FEJ EKF"):
+    parts = [pose_nees_parts(t.errors[1:], t.covs[1:]) for t in traces[name]]
+    head = np.mean([h for h, _ in parts], axis=0)
+    pos = np.mean([p for _, p in parts], axis=0)
+    print(
+        f"{name:12s}: last 100 steps, heading part {head[-100:].mean():.2f} (honest 1), "
+        f"position given heading {pos[-100:].mean():.2f} (honest 2)"
     )
 
 # %% [markdown]
