@@ -43,7 +43,7 @@ PAPER_LASER = {"laser_range_mm": (20, 1500), "laser_angle": (-math.pi / 2, math.
 #: independently beam by beam and whose walls are straight; a real URG-04LX also errs by surface
 #: (colour, incidence), the same way on all beams of one object, and a real wall is not a line.
 #: So: the URG spec as R's floor (±10 mm / 1 % and a beam step as 1σ), a wall heading good to
-#: 10 mrad. (The walk's slip is the simulator's as specified, as for the default.)
+#: 10 mrad. The walk's slip is the walk model's own, as in the defaults.
 ROBOT_NOISE = {
     "objects": ObjectConfig(),
     "sigma_wall": 0.01,
