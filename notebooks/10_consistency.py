@@ -536,9 +536,8 @@ for name in ("textbook EKF", "FEJ EKF"):
 # (1 dof, mean 1 when consistent), and the position's *given* the heading (2 dof, mean 2): how
 # far the position error lies from where the heading error and $P$'s correlation put it
 # (`stats.pose_nees_parts`). The textbook filter's excess should be largest in the first part,
-# the heading's unobservable direction, and FEJ should shrink it most; the second is also what a
-# linearised lever from a landmark (a line, where the truth moves on an arc) can get wrong. The same split on the mission's
-# office tour is in `benchmarks/mission_fej.py`.
+# the heading's unobservable direction, and FEJ should shrink it most. The same split on the
+# mission's office tour is in `benchmarks/mission_fej.py`.
 
 # %%
 for name in ("textbook EKF", "FEJ EKF"):
