@@ -168,6 +168,46 @@ def test_wall_sigma_matches_the_wall_heading_error(name):
     assert np.percentile(sig, 90) > 2 * np.percentile(sig, 10)  # σ varies: a constant is wrong
 
 
+@pytest.mark.parametrize("name", ["aisl_lab", "office"])
+def test_landmark_r_against_the_measured_error(name):
+    """R of each labelled circle's measurement against its error from the true pose, at 400
+    random poses: the mean of νᵀ R⁻¹ ν is 1.52 (aisl_lab) and 1.41 (office) where an exact R
+    gives 2 (χ²₂): R errs on the safe side, by its noise floor, mostly in range (0.60 / 0.66
+    of 1; bearing 0.92 / 0.76). This fails when R turns over-confident (> 2.4) or far more
+    cautious than today (< 1.1). The camera's marks come at 5 Hz: each pose waits for a frame
+    taken there, or its labels would be those of the last pose."""
+    scen = load_scenario(name).without_obstacles()
+    cfg = MissionConfig()
+    session = SimSession(scen, seed=2)
+    robot, sim = Robot(session), session.service("NaoTeachSim")
+    rng = np.random.default_rng(1)
+    lo, hi = (
+        scen.walls.reshape(-1, 2).min(axis=0) + 0.4,
+        scen.walls.reshape(-1, 2).max(axis=0) - 0.4,
+    )
+    centers = {
+        lm.id: np.asarray(lm.shape.center) for lm in scen.landmarks if lm.shape.kind == "circle"
+    }
+    q = []
+    while len(q) < 400:
+        X = np.array([*rng.uniform(lo, hi), rng.uniform(-np.pi, np.pi)])
+        if any(lm.shape.distance(X[:2]) < 0.4 for lm in scen.landmarks):
+            continue
+        if name == "office" and abs(X[0] - 4.5) < 0.4 and X[1] < 3.5:
+            continue  # inside the partition wall
+        session.backend.world.set_true_pose(X)
+        session.sleep(0.45)
+        per = perceive(robot.laser_scan().points, robot.landmarks(), robot.mark_size, cfg)
+        T = np.asarray(sim.getTruePose())
+        for m in per.landmarks:
+            if m.id in centers:
+                d = centers[m.id] - T[:2]
+                nu = m.z - [math.hypot(*d), math.atan2(d[1], d[0]) - T[2]]
+                nu[1] = float(wrap_angle(nu[1]))
+                q.append(float(nu @ np.linalg.solve(m.R, nu)))
+    assert 1.1 < np.mean(q) < 2.4, np.mean(q)
+
+
 def test_tracked_unlabelled_landmark_is_refitted_with_its_known_radius():
     """A free circle fit is pulled toward the robot; the tracker refits with the mark's radius."""
     from nao_teach.geometry import ray_cast
