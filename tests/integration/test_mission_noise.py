@@ -131,6 +131,26 @@ def test_q_slip_matches_the_simulated_walk():
     np.testing.assert_allclose(np.std(tens, axis=0) / math.sqrt(10), q, rtol=0.25)
 
 
+def _at_random_poses(scen, seed: int, rng_seed: int, wait: float, clear: float = 0.0):
+    """Teleport the simulated NAO to uniform random poses inside ``scen``'s walls (0.4 m in; not
+    inside office's partition, not within ``clear`` of a landmark), wait ``wait`` s each, and
+    yield ``(robot, true_pose)`` there."""
+    session = SimSession(scen, seed=seed)
+    robot, sim = Robot(session), session.service("NaoTeachSim")
+    rng = np.random.default_rng(rng_seed)
+    corners = scen.walls.reshape(-1, 2)
+    lo, hi = corners.min(axis=0) + 0.4, corners.max(axis=0) - 0.4
+    while True:
+        X = np.array([*rng.uniform(lo, hi), rng.uniform(-np.pi, np.pi)])
+        if clear and any(lm.shape.distance(X[:2]) < clear for lm in scen.landmarks):
+            continue
+        if scen.name.startswith("office") and abs(X[0] - 4.5) < 0.4 and X[1] < 3.5:
+            continue  # inside the partition wall
+        session.backend.world.set_true_pose(X)
+        session.sleep(wait)
+        yield robot, np.asarray(sim.getTruePose())
+
+
 @pytest.mark.parametrize("name", ["office", "aisl_lab"])
 def test_wall_sigma_matches_the_wall_heading_error(name):
     """The heading update's σ (the sharpest wall's own line-fit standard error and
@@ -141,26 +161,15 @@ def test_wall_sigma_matches_the_wall_heading_error(name):
     scen = load_scenario(name).without_obstacles()
     cfg = MissionConfig()
     dirs = wall_directions_of(scen, cfg)
-    session = SimSession(scen, seed=1)
-    robot, sim = Robot(session), session.service("NaoTeachSim")
-    rng = np.random.default_rng(0)
-    lo, hi = (
-        scen.walls.reshape(-1, 2).min(axis=0) + 0.4,
-        scen.walls.reshape(-1, 2).max(axis=0) - 0.4,
-    )
     z, sig = [], []
-    while len(z) < 200:  # the rms of 40 draws of this heavy-tailed error varies by ±30 %
-        X = np.array([*rng.uniform(lo, hi), rng.uniform(-np.pi, np.pi)])
-        if name == "office" and abs(X[0] - 4.5) < 0.4 and X[1] < 3.5:
-            continue  # inside the partition wall
-        session.backend.world.set_true_pose(X)
-        session.sleep(0.1)
+    for robot, T in _at_random_poses(scen, seed=1, rng_seed=0, wait=0.1):
+        if len(z) == 200:  # the rms of 40 draws of this heavy-tailed error varies by ±30 %
+            break
         per = perceive(robot.laser_scan().points, [], robot.mark_size, cfg)
         if not len(per.walls):
             continue
         a, _, s = per.walls[int(np.argmin(per.walls[:, 2]))]
-        th = float(np.asarray(sim.getTruePose())[2])
-        cand = (dirs - a - th + math.pi / 2) % math.pi - math.pi / 2
+        cand = (dirs - a - T[2] + math.pi / 2) % math.pi - math.pi / 2
         z.append(float(cand[np.argmin(np.abs(cand))]) / math.hypot(s, cfg.sigma_wall))
         sig.append(s)
     rms = float(np.sqrt(np.mean(np.square(z))))
@@ -178,27 +187,14 @@ def test_landmark_r_against_the_measured_error(name):
     taken there, or its labels would be those of the last pose."""
     scen = load_scenario(name).without_obstacles()
     cfg = MissionConfig()
-    session = SimSession(scen, seed=2)
-    robot, sim = Robot(session), session.service("NaoTeachSim")
-    rng = np.random.default_rng(1)
-    lo, hi = (
-        scen.walls.reshape(-1, 2).min(axis=0) + 0.4,
-        scen.walls.reshape(-1, 2).max(axis=0) - 0.4,
-    )
     centers = {
         lm.id: np.asarray(lm.shape.center) for lm in scen.landmarks if lm.shape.kind == "circle"
     }
     q = []
-    while len(q) < 400:
-        X = np.array([*rng.uniform(lo, hi), rng.uniform(-np.pi, np.pi)])
-        if any(lm.shape.distance(X[:2]) < 0.4 for lm in scen.landmarks):
-            continue
-        if name == "office" and abs(X[0] - 4.5) < 0.4 and X[1] < 3.5:
-            continue  # inside the partition wall
-        session.backend.world.set_true_pose(X)
-        session.sleep(0.45)
+    for robot, T in _at_random_poses(scen, seed=2, rng_seed=1, wait=0.45, clear=0.4):
+        if len(q) >= 400:
+            break
         per = perceive(robot.laser_scan().points, robot.landmarks(), robot.mark_size, cfg)
-        T = np.asarray(sim.getTruePose())
         for m in per.landmarks:
             if m.id in centers:
                 d = centers[m.id] - T[:2]
