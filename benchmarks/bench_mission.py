@@ -26,6 +26,7 @@ import numpy as np
 from scipy.stats import chi2
 
 from nao_teach.bench import Result
+from nao_teach.estimation.stats import pose_nees_parts
 from nao_teach.mission import PHASES, MissionConfig, MissionRun, run_mission
 from nao_teach.naoqi.services import SimSession
 from nao_teach.sim.world import ROBOT_RADIUS, load_scenario
@@ -46,6 +47,15 @@ def _clearance(r, scen) -> float:
     for ob in scen.obstacles:
         best = min(best, min(ob.shape.distance(q) for q in p[::2]) - ROBOT_RADIUS)
     return float(best)
+
+
+def _split(runs) -> str:
+    """The runs' mean NEES split into the heading's part and the position's given the heading
+    (:func:`~nao_teach.estimation.stats.pose_nees_parts`; consistent: 1 and 2)."""
+    parts = [pose_nees_parts(r.true_path - r.est_path, r.est_cov) for r in runs]
+    head = np.mean([h.mean() for h, _ in parts])
+    pos = np.mean([p.mean() for _, p in parts])
+    return f"heading {head:.2f} (1), position given heading {pos:.2f} (2)"
 
 
 def _length(r) -> float:
@@ -98,7 +108,7 @@ def _targets(name: str, seeds, obstacle_seeds=None) -> list[Result]:
             unit="",
             goal=f"in [{lo:.2f}, {hi:.2f}]",
             met=bool(lo <= nees.mean() <= hi),
-            note=f"per-seed range {nees.min():.2f}-{nees.max():.2f}",
+            note=f"per-seed range {nees.min():.2f}-{nees.max():.2f}; {_split(closed)}",
         ),
     ]
     if scen.obstacles:
@@ -114,7 +124,9 @@ def _targets(name: str, seeds, obstacle_seeds=None) -> list[Result]:
                     goal="0",
                     met=coll == 0,
                     note=(
-                        f"{len(rs)} seeds; path {np.median([_length(r) for r in rs]):.2f} m, "
+                        f"{len(rs)} seeds; "
+                        f"NEES {np.mean([r.metrics['nees_mean'] for r in rs]):.2f} "
+                        f"({_split(rs)}); path {np.median([_length(r) for r in rs]):.2f} m, "
                         f"time {np.median([r.metrics['duration_s'] for r in rs]):.1f} s, "
                         f"min clearance {min(_clearance(r, scen) for r in rs):.3f} m, "
                         f"goal<=0.10 m in {reach:.0%}"
