@@ -192,11 +192,12 @@ class FilterSettings:
         own line fit (:func:`~nao_teach.perception.scan.wall_directions`: 0.3–0.9 mrad in the
         simulator) and ``sigma_wall`` [rad] added in quadrature: what the fit cannot see. In
         the shipped rooms with their obstacles (300 random poses each) the fit alone leaves a
-        normalised error of rms 1.19 (aisl_lab) and 1.11 (office); 0.3 mrad makes it 1.04 and
-        0.92 (``tests/integration/test_mission_noise.py``). A real wall is not a line: on a
-        robot 10 mrad (:data:`ROBOT_NOISE`). Until the fifth session one constant 1 mrad was
-        used: too large for most walls (aisl_lab NEES 1.81 once Q's slip was right) and too
-        small for the worst quarter of them
+        normalised error of rms 0.95 (aisl_lab) and 0.92 (office), since a corner's stray
+        points are trimmed off a piece's ends (1.19 and 1.11 before), so the default is only a
+        numerical floor, 0.1 mrad (``tests/integration/test_mission_noise.py``). A real wall is
+        not a line: on a robot 10 mrad (:data:`ROBOT_NOISE`). Until the fifth session one
+        constant 1 mrad was used: too large for most walls (aisl_lab NEES 1.81 once Q's slip
+        was right) and too small for the worst quarter of them
     ekfslam : which filter runs: None/True (default) the package's one EKF-SLAM,
         :class:`~nao_teach.estimation.ekf_slam.EKFSLAM`, with a student's
         ``predict``/``update``/``add_landmark`` of ``MissionSteps`` plugged in through its
@@ -215,7 +216,7 @@ class FilterSettings:
     calibration_prior_m: float = 0.3
     wall_heading: bool = True
     wall_directions: tuple[float, ...] | None = None
-    sigma_wall: float = 0.0003
+    sigma_wall: float = 0.0001
     ekfslam: bool | None = None
     fej: bool = False
 

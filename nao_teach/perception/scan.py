@@ -357,8 +357,9 @@ def wall_directions(
     ``σ² = λ₀ / ((n − 2) λ₁)``, the scatter's eigenvalues across (λ₀) and along (λ₁) the line,
     i.e. the residual variance ``n λ₀ / (n − 2)`` over ``Σ (t_i − t̄)² = n λ₁`` (Deriche, Vaillant
     & Faugeras 1992; Arras & Siegwart 1997). A long, close wall is sharp, a short, far or
-    foreshortened one is not: over 400 random poses of the simulator the error over this σ has
-    rms 1.14 (aisl_lab) and 1.05 (office), where the σ themselves spread 0.3–0.9 mrad.
+    foreshortened one is not: at 300 random poses of the simulator the sharpest wall's error
+    over this σ has rms 0.96 in aisl_lab and in office (0.95 and 0.92 with their obstacles),
+    where the σ themselves spread 0.3–0.9 mrad.
     """
     P = np.asarray(points, dtype=float)
     out = []
@@ -417,9 +418,44 @@ def _sum_rows(p: Array) -> Array:
 
 def _straight_wall(pts: Array, length: float) -> tuple[float, float, float] | None:
     """``(angle mod π, length, σ of the angle)`` of a long enough segment's points (n >= 3, 2)
-    [m] when they are straight (:func:`wall_directions`), else None."""
+    [m] when they are straight (:func:`wall_directions`), else None.
+
+    Points at either end that lie off the fitted line by more than three robust standard
+    deviations (1.4826 × the median absolute distance) are left out and the line is fitted
+    again: seen obliquely, a corner's first points of the next wall stay in a piece that the
+    corner split (:func:`split_at_corners`) cut only where a point lies 5 cm off the chord, and
+    bias its direction (in the obstacle runs 48 % of the pieces used after a stop-and-turn held
+    such points). At most a quarter of the points go from each end.
+    """
+    fit = _tls_line(pts)
+    if fit is None:
+        return None
     n = len(pts)
-    c = pts - _sum_rows(pts) / n  # .mean's value, without its call overhead
+    ang, w0, w1, mean = fit
+    nrm = (-math.sin(ang), math.cos(ang))
+    dist = np.abs((pts[:, 0] - mean[0]) * nrm[0] + (pts[:, 1] - mean[1]) * nrm[1])
+    on = dist <= 3.0 * 1.4826 * float(np.median(dist))
+    i0 = int(np.argmax(on))  # the first point on the line, from each end
+    i1 = n - int(np.argmax(on[::-1]))
+    if i0 or i1 < n:
+        if i0 > n // 4 or n - i1 > n // 4 or i1 - i0 < 15:
+            return None  # more than a corner's few points off the line: not one wall
+        fit = _tls_line(pts[i0:i1])
+        if fit is None:
+            return None
+        ang, w0, w1, _ = fit
+        n = i1 - i0
+    sigma = math.sqrt(w0 / ((n - 2) * w1))
+    return ((ang + math.pi / 2) % math.pi - math.pi / 2, length, sigma)
+
+
+def _tls_line(pts: Array) -> tuple[float, float, float, tuple[float, float]] | None:
+    """Total-least-squares line of points (n >= 3, 2) [m]: ``(direction [rad], variance
+    across it λ₀, variance along it λ₁ [m²], mean (x, y))``, or None when they are not straight
+    (rms distance from the line above 1 cm, so a rounded corner is not a wall)."""
+    n = len(pts)
+    mean = _sum_rows(pts) / n  # .mean's value, without its call overhead
+    c = pts - mean
     (a, b), (_, d) = (c.T @ c).tolist()
     a, b, d = a / n, b / n, d / n  # the scatter over n, as floats (the same divisions)
     # the 2 × 2 scatter's eigen-decomposition in closed form: the eigenvalues across (w0) and
@@ -428,9 +464,8 @@ def _straight_wall(pts: Array, length: float) -> tuple[float, float, float] | No
     w0 = max(0.5 * (a + d) - half, 0.0)
     if math.sqrt(w0) > 0.01:
         return None
-    ang = 0.5 * math.atan2(2.0 * b, a - d)
-    sigma = math.sqrt(w0 / ((n - 2) * (0.5 * (a + d) + half)))
-    return ((ang + math.pi / 2) % math.pi - math.pi / 2, length, sigma)
+    mx, my = mean.tolist()
+    return 0.5 * math.atan2(2.0 * b, a - d), w0, 0.5 * (a + d) + half, (mx, my)
 
 
 def split_at_corners(

@@ -50,3 +50,23 @@ def test_direction_sigma_by_hand():
     assert w[0, 2] == pytest.approx(math.sqrt(lam0 / (13 * lam1)), rel=1e-6)
     assert w[0, 1] == pytest.approx(2 * d)
     assert abs(w[0, 0]) < 1e-9
+
+
+def test_a_corner_s_first_points_of_the_next_wall_do_not_bias_the_direction():
+    """A wall seen with a corner's first five points of the next wall (each under the corner
+    split's 5 cm off the chord, so the piece is not cut): its direction stays within 3σ of the
+    truth, where a line through all the points is off by many σ."""
+    from nao_teach.perception.scan import _tls_line, split_at_corners
+
+    rng = np.random.default_rng(3)
+    x = np.linspace(0.0, 2.0, 100)
+    wall = np.c_[x, 1.0 + rng.normal(0.0, 0.003, x.size)]
+    k = np.arange(1, 6)
+    nxt = np.c_[2.0 + 0.002 * k, 1.0 + 0.009 * k]  # the next wall, almost at right angles
+    pts = np.vstack([wall, nxt])
+    assert split_at_corners(pts) == [(0, len(pts))]  # the split does not see this corner
+    w = wall_directions(pts, [np.arange(len(pts))])
+    assert w.shape == (1, 3)
+    assert abs(w[0, 0]) < 3 * w[0, 2], (w[0, 0], w[0, 2])
+    naive = _tls_line(pts)[0]
+    assert abs(naive) > 5 * w[0, 2], (naive, w[0, 2])
