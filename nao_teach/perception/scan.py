@@ -431,13 +431,13 @@ def _straight_wall(pts: Array, length: float) -> tuple[float, float, float] | No
     if fit is None:
         return None
     n = len(pts)
-    ang, w0, w1, mean = fit
-    nrm = (-math.sin(ang), math.cos(ang))
-    dist = np.abs((pts[:, 0] - mean[0]) * nrm[0] + (pts[:, 1] - mean[1]) * nrm[1])
-    on = dist <= 3.0 * 1.4826 * float(np.median(dist))
-    i0 = int(np.argmax(on))  # the first point on the line, from each end
-    i1 = n - int(np.argmax(on[::-1]))
-    if i0 or i1 < n:
+    ang, w0, w1, c = fit
+    dist = np.abs(c[:, 0] * -math.sin(ang) + c[:, 1] * math.cos(ang))
+    thr = 3.0 * 1.4826 * _median_of(dist)
+    if not (dist[0] <= thr and dist[-1] <= thr):  # else both ends are on the line: keep all
+        on = dist <= thr
+        i0 = int(np.argmax(on))  # the first point on the line, from each end
+        i1 = n - int(np.argmax(on[::-1]))
         if i0 > n // 4 or n - i1 > n // 4 or i1 - i0 < 15:
             return None  # more than a corner's few points off the line: not one wall
         fit = _tls_line(pts[i0:i1])
@@ -449,10 +449,22 @@ def _straight_wall(pts: Array, length: float) -> tuple[float, float, float] | No
     return ((ang + math.pi / 2) % math.pi - math.pi / 2, length, sigma)
 
 
-def _tls_line(pts: Array) -> tuple[float, float, float, tuple[float, float]] | None:
+def _median_of(v: Array) -> float:
+    """``np.median`` of a 1-D float array (n >= 1), the same number from one partition (the
+    mean of the two middle values when n is even) without its call overhead."""
+    n = v.shape[0]
+    k = n // 2
+    if n % 2:
+        return float(np.partition(v, k)[k])
+    p = np.partition(v, (k - 1, k))
+    return (float(p[k - 1]) + float(p[k])) / 2.0
+
+
+def _tls_line(pts: Array) -> tuple[float, float, float, Array] | None:
     """Total-least-squares line of points (n >= 3, 2) [m]: ``(direction [rad], variance
-    across it λ₀, variance along it λ₁ [m²], mean (x, y))``, or None when they are not straight
-    (rms distance from the line above 1 cm, so a rounded corner is not a wall)."""
+    across it λ₀, variance along it λ₁ [m²], the points less their mean (n, 2))``, or None when
+    they are not straight (rms distance from the line above 1 cm, so a rounded corner is not a
+    wall)."""
     n = len(pts)
     mean = _sum_rows(pts) / n  # .mean's value, without its call overhead
     c = pts - mean
@@ -464,8 +476,7 @@ def _tls_line(pts: Array) -> tuple[float, float, float, tuple[float, float]] | N
     w0 = max(0.5 * (a + d) - half, 0.0)
     if math.sqrt(w0) > 0.01:
         return None
-    mx, my = mean.tolist()
-    return 0.5 * math.atan2(2.0 * b, a - d), w0, 0.5 * (a + d) + half, (mx, my)
+    return 0.5 * math.atan2(2.0 * b, a - d), w0, 0.5 * (a + d) + half, c
 
 
 def split_at_corners(
