@@ -26,7 +26,6 @@ import numpy as np
 from scipy.stats import chi2
 
 from nao_teach.bench import Result
-from nao_teach.estimation.stats import pose_nees_parts
 from nao_teach.mission import PHASES, MissionConfig, MissionRun, run_mission
 from nao_teach.naoqi.services import SimSession
 from nao_teach.sim.world import ROBOT_RADIUS, load_scenario
@@ -52,6 +51,9 @@ def _clearance(r, scen) -> float:
 def _split(runs) -> str:
     """The runs' mean NEES split into the heading's part and the position's given the heading
     (:func:`~nao_teach.estimation.stats.pose_nees_parts`; consistent: 1 and 2)."""
+    # imported here: ``compare`` runs this file against older trees that do not have it
+    from nao_teach.estimation.stats import pose_nees_parts  # noqa: PLC0415
+
     parts = [pose_nees_parts(r.true_path - r.est_path, r.est_cov) for r in runs]
     head = np.mean([h.mean() for h, _ in parts])
     pos = np.mean([p.mean() for _, p in parts])
