@@ -195,9 +195,8 @@ class FilterSettings:
         normalised error of rms 0.95 (aisl_lab) and 0.92 (office), since a corner's stray
         points are trimmed off a piece's ends (1.19 and 1.11 before), so the default is only a
         numerical floor, 0.1 mrad (``tests/integration/test_mission_noise.py``). A real wall is
-        not a line: on a robot 10 mrad (:data:`ROBOT_NOISE`). Until the fifth session one
-        constant 1 mrad was used: too large for most walls (aisl_lab NEES 1.81 once Q's slip
-        was right) and too small for the worst quarter of them
+        not a line: on a robot 10 mrad (:data:`ROBOT_NOISE`). One constant for all walls
+        would be too large for most of them and too small for the worst quarter
     ekfslam : which filter runs: None/True (default) the package's one EKF-SLAM,
         :class:`~nao_teach.estimation.ekf_slam.EKFSLAM`, with a student's
         ``predict``/``update``/``add_landmark`` of ``MissionSteps`` plugged in through its

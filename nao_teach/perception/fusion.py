@@ -10,7 +10,6 @@ detections → (landmark measurements, obstacles). Pure numpy + scipy.
 
 from __future__ import annotations
 
-import functools
 import itertools
 import math
 from collections.abc import Callable, Mapping, Sequence
@@ -604,31 +603,20 @@ def _nearest_in_bearing(objs: Sequence[LaserObject], bearing: float) -> LaserObj
     return min(objs, key=lambda o: abs(wrap_angle_scalar(o.bearing - b)))
 
 
-@functools.lru_cache(maxsize=16)
-def _perception_config(cfg: LaserSettings) -> PerceptionConfig:
-    """The :class:`PerceptionConfig` of :func:`perceive_points` for ``cfg`` (frozen: made once
-    per settings, not every period). No landmark radii for :func:`fuse`:
-    :func:`known_radius_measurement` fits each match once."""
-    return PerceptionConfig(max_object_size=cfg.max_object_size, objects=cfg.objects)
-
-
-#: ``(settings, their PerceptionConfig)`` of the last call: a mission passes the same settings
-#: object every period, and hashing a nested frozen dataclass for the cache costs microseconds
+#: ``(settings, their PerceptionConfig)`` of the last call: a mission passes the same frozen
+#: settings object every period, so the config is made once, not every period
 _LAST_PERCEPTION_CONFIG: tuple[LaserSettings | None, PerceptionConfig | None] = (None, None)
 
 
 def _perception_config_of(cfg: LaserSettings) -> PerceptionConfig:
-    """:func:`_perception_config` (uncached for unhashable settings), the same object again
-    for the same settings object."""
+    """The :class:`PerceptionConfig` of :func:`perceive_points` for ``cfg``, the same object
+    again for the same settings object. No landmark radii for :func:`fuse`:
+    :func:`known_radius_measurement` fits each match once."""
     global _LAST_PERCEPTION_CONFIG
     last, pcfg = _LAST_PERCEPTION_CONFIG
-    if last is cfg and pcfg is not None:
-        return pcfg
-    try:
-        pcfg = _perception_config(cfg)
-    except TypeError:  # settings holding a list somewhere: not hashable, not cached
-        pcfg = _perception_config.__wrapped__(cfg)
-    _LAST_PERCEPTION_CONFIG = (cfg, pcfg)
+    if last is not cfg or pcfg is None:
+        pcfg = PerceptionConfig(max_object_size=cfg.max_object_size, objects=cfg.objects)
+        _LAST_PERCEPTION_CONFIG = (cfg, pcfg)
     return pcfg
 
 

@@ -9,6 +9,7 @@ range jumps (:func:`breakpoints`, :func:`segment`). Pure numpy; no files, no soc
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -362,15 +363,11 @@ def wall_directions(
     where the σ themselves spread 0.3–0.9 mrad.
     """
     P = np.asarray(points, dtype=float)
-    out = []
-    for sgi in segs:
-        if len(sgi) < 15:  # the cheap tests first, before the segment's points are gathered
-            continue
-        (x0, y0), (x1, y1) = P[[sgi[0], sgi[-1]]].tolist()
-        length = math.hypot(x1 - x0, y1 - y0)
-        if not length < min_length:
-            out += _walls_of_segment(P[sgi], 0, len(sgi), length, min_length)
-    return np.array(out).reshape(-1, 3)
+    segs = [s for s in segs if len(s) >= 15]  # a wall has 15 points or more
+    # the segments' points, one after the other: one scan of contiguous segments
+    Q = P[np.concatenate(segs)] if segs else np.zeros((0, 2))
+    bounds = list(itertools.pairwise(itertools.accumulate((len(s) for s in segs), initial=0)))
+    return _wall_directions(Q, bounds, _segment_ends(Q, bounds), min_length)
 
 
 def _walls_of_segment(
@@ -433,7 +430,7 @@ def _straight_wall(pts: Array, length: float) -> tuple[float, float, float] | No
     n = len(pts)
     ang, w0, w1, c = fit
     dist = np.abs(c[:, 0] * -math.sin(ang) + c[:, 1] * math.cos(ang))
-    thr = 3.0 * 1.4826 * _median_of(dist)
+    thr = 3.0 * 1.4826 * _median(dist)
     if not (dist[0] <= thr and dist[-1] <= thr):  # else both ends are on the line: keep all
         on = dist <= thr
         i0 = int(np.argmax(on))  # the first point on the line, from each end
@@ -447,17 +444,6 @@ def _straight_wall(pts: Array, length: float) -> tuple[float, float, float] | No
         n = i1 - i0
     sigma = math.sqrt(w0 / ((n - 2) * w1))
     return ((ang + math.pi / 2) % math.pi - math.pi / 2, length, sigma)
-
-
-def _median_of(v: Array) -> float:
-    """``np.median`` of a 1-D float array (n >= 1), the same number from one partition (the
-    mean of the two middle values when n is even) without its call overhead."""
-    n = v.shape[0]
-    k = n // 2
-    if n % 2:
-        return float(np.partition(v, k)[k])
-    p = np.partition(v, (k - 1, k))
-    return (float(p[k - 1]) + float(p[k])) / 2.0
 
 
 def _tls_line(pts: Array) -> tuple[float, float, float, Array] | None:
