@@ -12,7 +12,7 @@ all: test
 $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[test,qi]'
+	$(PY) -m pip install -q -e '.[test,qi,fast]'
 	@touch $(STAMP)
 
 demo: $(STAMP)

@@ -48,6 +48,11 @@ def main(argv: list[str] | None = None) -> int:
     except ImportError as exc:
         print(f"nao-teach {name}: cannot load {module}: {exc}", file=sys.stderr)
         return 2
+    try:
+        _apply_compiled()
+    except (ImportError, ValueError) as exc:  # numba missing, or a bad NAO_TEACH_COMPILED
+        print(f"nao-teach {name}: {exc}", file=sys.stderr)
+        return 2
     shown = warnings.showwarning
     warnings.showwarning = _plain_warnings(name, shown)
     try:
@@ -57,6 +62,16 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     finally:
         warnings.showwarning = shown
+
+
+def _apply_compiled() -> None:
+    """``NAO_TEACH_COMPILED``: the compiled kernels on for this command (ImportError without
+    numba, said in one line by :func:`main`)."""
+    from nao_teach import kernels  # noqa: PLC0415
+    from nao_teach.environment import settings  # noqa: PLC0415
+
+    if settings().compiled:
+        kernels.use_compiled()
 
 
 def _plain_warnings(command: str, plain):

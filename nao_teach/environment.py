@@ -14,6 +14,9 @@ variable                   default                         meaning
                                                            or a folder of ``exNN_*.py`` files
 ``NAO_TEACH_FAST``         false                           short runs (notebook tests, CI)
 ``NAO_TEACH_SKIP_GRADING`` false                           notebooks skip their grading cell
+``NAO_TEACH_COMPILED``     false                           the command line and the benchmarks
+                                                           run the compiled kernels
+                                                           (:mod:`nao_teach.kernels`; numba)
 ``NAO_TEACH_ROOT``         the checkout holding the        where ``exercises/``, ``solutions/``,
                            package                         ``notebooks/`` and ``tests/`` are
 ``NAO_TEACH_TESTS``        ``ROOT/tests/exercises``        the graded tests
@@ -76,6 +79,7 @@ class Settings:
     root: Path
     tests: Path
     data: Path
+    compiled: bool = False
 
 
 def settings(env: Mapping[str, str] | None = None) -> Settings:
@@ -91,4 +95,5 @@ def settings(env: Mapping[str, str] | None = None) -> Settings:
         root=root,
         tests=Path(tests).expanduser() if tests else root / "tests" / "exercises",
         data=Path(data).expanduser() if data else (root.parent / "shared" / "data"),
+        compiled=flag("NAO_TEACH_COMPILED", env),
     )
