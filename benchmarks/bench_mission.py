@@ -305,8 +305,14 @@ def compare_trees(old: str, new: str, repeats: int = 3, scenarios=("aisl_lab", "
 if __name__ == "__main__":
     import sys
 
-    if sys.argv[1:2] == ["compare"]:
-        compare_trees(*sys.argv[2:4], repeats=int(sys.argv[4]) if len(sys.argv) > 4 else 3)
+    args = sys.argv[1:]
+    if "--compiled" in args:  # the compiled kernels (nao_teach.kernels), off by default
+        from nao_teach import kernels
+
+        kernels.use_compiled()
+        args.remove("--compiled")
+    if args[:1] == ["compare"]:
+        compare_trees(*args[1:3], repeats=int(args[3]) if len(args) > 3 else 3)
     else:
-        for r in bench_speed() if sys.argv[1:] == ["speed"] else run():
+        for r in bench_speed() if args == ["speed"] else run():
             print(r)
