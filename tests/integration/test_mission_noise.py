@@ -15,12 +15,14 @@ import numpy as np
 import pytest
 from scipy.stats import chi2
 
-from nao_teach.geometry import between, wrap_angle
+from nao_teach.geometry import between, rot2, wrap_angle
 from nao_teach.mission import (
     WALK_BIAS_NAMES,
     MissionConfig,
+    MissionRun,
     MissionSLAM,
     MissionSteps,
+    known_radius_measurement,
     perceive,
     run_mission,
     walk_bias_jacobian,
@@ -202,6 +204,64 @@ def test_landmark_r_against_the_measured_error(name):
                 nu[1] = float(wrap_angle(nu[1]))
                 q.append(float(nu @ np.linalg.solve(m.R, nu)))
     assert 1.1 < np.mean(q) < 2.4, np.mean(q)
+
+
+def test_landmark_errors_are_white_along_the_walk():
+    """The filter takes each scan's landmark errors as independent of the last scan's. Along
+    an office tour (labelled circles, each measurement against the true pose of its scan) the
+    normalised range and bearing errors are uncorrelated from one period to the next and not
+    larger than R says. Errors that carried over from scan to
+    scan (a noise drawn once per pose, or a fit that smooths over scans) fail here: at 10 Hz
+    the filter would count one error ten times a second.
+
+    A box measured as a circle is not white (ρ ≈ 0.55 over 1-20 periods): its fit errs the
+    same way while the view is the same; the README says what that costs."""
+    scen = load_scenario("office").without_obstacles()
+    circles = {lm.id: lm.shape for lm in scen.landmarks if lm.shape.kind == "circle"}
+    session = SimSession(scen, seed=0)
+    cfg = MissionConfig()
+    run = MissionRun(session, scenario=scen, config=cfg, seed=0)
+    truth = session.service("NaoTeachSim")
+    errors: dict[int, dict[int, np.ndarray]] = {}  # landmark id -> {period: (2,) error / σ}
+    plain = run.perceive
+
+    def perceive_and_keep_errors(reading):
+        per = plain(reading)
+        T = np.asarray(truth.getTruePose())
+        for m in per.landmarks:
+            lid, z, R = m.id, m.z, m.R
+            if lid is None and m.points is not None and len(m.points):
+                # an unlabelled object, as the filter refits it: with the known radius of the
+                # landmark it is (here from the truth; in the filter from the association)
+                p = T[:2] + rot2(T[2]) @ np.asarray(m.points, dtype=float).mean(axis=0)
+                near = [i for i, c in circles.items() if c.distance(p) < 0.1]
+                if len(near) != 1:
+                    continue
+                lid = near[0]
+                z, R = known_radius_measurement(m.points, circles[lid].radius, cfg.laser)
+            if lid in circles:
+                d = np.asarray(circles[lid].center) - T[:2]
+                nu = z - [math.hypot(*d), math.atan2(d[1], d[0]) - T[2]]
+                nu[1] = float(wrap_angle(nu[1]))
+                errors.setdefault(lid, {})[run.k] = nu / np.sqrt(np.diag(R))
+        return per
+
+    run.perceive = perceive_and_keep_errors
+    while run.step():
+        pass
+    session.close()
+    now, nxt = [], []  # each measurement and the landmark's one of the next period
+    for by_period in errors.values():
+        for k, e in by_period.items():
+            if k + 1 in by_period:
+                now.append(e)
+                nxt.append(by_period[k + 1])
+    now, nxt = np.array(now), np.array(nxt)
+    assert len(now) > 800, len(now)
+    for i, what in enumerate(("range", "bearing")):
+        rho = np.corrcoef(now[:, i], nxt[:, i])[0, 1]
+        assert abs(rho) < 0.1, (what, rho)
+        assert np.mean(now[:, i] ** 2) < 1.2, (what, np.mean(now[:, i] ** 2))
 
 
 def test_tracked_unlabelled_landmark_is_refitted_with_its_known_radius():
