@@ -13,7 +13,8 @@ avoidance) and on the larger ``office`` (20 seeds; 10 for its obstacle runs):
   loop's real-time factor (simulated time / CPU time, closed loop, seeds 0–2, median of 3 runs)
   on aisl_lab and office beside the simulator alone (the same commands stepped, no sensing or
   estimation), and the CPU time of each phase of :meth:`~nao_teach.mission.MissionRun.step` in
-  ms per period;
+  ms per period; with the numpy code (the default), then with the compiled kernels
+  (:mod:`nao_teach.kernels`, where numba is installed; ``speed --compiled``: only those);
 * before/after (:func:`compare_trees`: ``python benchmarks/bench_mission.py compare OLD NEW``):
   the same figures for two source trees, interleaved in one run.
 """
@@ -216,7 +217,20 @@ def bench_speed(quick: bool = False, repeats: int = 3) -> list[Result]:
 
     CPU time (``time.process_time``), the median of ``repeats`` runs of seeds 0-2 (seed 0 and
     one run with ``quick``); the simulator alone steps the same commands in the same run.
+    Measured with the numpy code (the default), then, where numba is installed, with the
+    compiled kernels (:mod:`nao_teach.kernels`; a warm-up mission compiles them or loads them
+    from the cache first).
     """
+    from nao_teach import kernels  # noqa: PLC0415 - older trees (``compare``) lack it
+
+    out = _speed_results("", quick, repeats)
+    if kernels.available():
+        with kernels.compiled():
+            out += _speed_results(" (compiled kernels)", quick, repeats)
+    return out
+
+
+def _speed_results(label: str, quick: bool, repeats: int) -> list[Result]:
     goals = {"aisl_lab": 100.0, "office": 50.0}
     out = []
     timed_mission(load_scenario("aisl_lab"), 0, max_steps=5)  # warm-up: imports, first calls
@@ -227,7 +241,7 @@ def bench_speed(quick: bool = False, repeats: int = 3) -> list[Result]:
         rt, rt_sim = loop_sim_s / m["loop_s"], loop_sim_s / m["sim_s"]
         out.append(
             Result(
-                name=f"mission {name}: real-time factor of the loop",
+                name=f"mission {name}{label}: real-time factor of the loop",
                 value=rt,
                 unit="x real time",
                 peer="simulator alone (same commands)",
@@ -241,7 +255,7 @@ def bench_speed(quick: bool = False, repeats: int = 3) -> list[Result]:
         per = {k: 1e3 * v / periods for k, v in m["phases"].items()}
         out.append(
             Result(
-                name=f"mission {name}: ms per period by phase",
+                name=f"mission {name}{label}: ms per period by phase",
                 value=sum(per.values()),
                 unit="ms/period",
                 peer="simulator alone",
@@ -306,13 +320,18 @@ if __name__ == "__main__":
     import sys
 
     args = sys.argv[1:]
-    if "--compiled" in args:  # the compiled kernels (nao_teach.kernels), off by default
-        from nao_teach import kernels
-
-        kernels.use_compiled()
-        args.remove("--compiled")
     if args[:1] == ["compare"]:
         compare_trees(*args[1:3], repeats=int(args[3]) if len(args) > 3 else 3)
+    elif args[:1] == ["speed"]:  # ``speed --compiled``: only the compiled kernels' lines
+        if "--compiled" in args:
+            from nao_teach import kernels
+
+            with kernels.compiled():
+                results = _speed_results(" (compiled kernels)", False, 3)
+        else:
+            results = bench_speed()
+        for r in results:
+            print(r)
     else:
-        for r in bench_speed() if args == ["speed"] else run():
+        for r in run():
             print(r)
