@@ -13,6 +13,8 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from nao_teach import kernels
+
 __all__ = [
     "wrap_angle",
     "wrap_angle_scalar",
@@ -441,6 +443,10 @@ class RayFan:
         m : number of segments
         radii : (k,) circle radii [m]
         """
+        if kernels.enabled():  # the same arithmetic in one compiled call (nao_teach.kernels)
+            from nao_teach import _geometry_kernels as K  # noqa: PLC0415 - only when on
+
+            return K.cast_points(self._ext, self.dx, self.dy, float(max_range), points, m, radii)
         k = radii.shape[0]
         q = m + k
         best = self._inf.copy()
