@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from nao_teach import kernels
 from nao_teach.checks import covariance, finite_real, finite_vector, one_of
 from nao_teach.estimation import _ekf_fast as fast
 from nao_teach.estimation.association import (
@@ -1192,6 +1193,10 @@ class EKFSLAM:
             S = 0.5 * (S + S.T)
         elif lid in self.id_to_index:
             j = self.id_to_index[lid]
+            if kernels.enabled() and self.steps is None and not self.settings.joseph:
+                done = self._update_compiled(lid, j, zz, R)
+                if done is not None:
+                    return done
             # S exactly symmetric by construction
             nu, S, PHt = fast.sparse_innovation(x, P, zz, self._o + 2 * j, R, self._lin(j))
         else:
@@ -1244,6 +1249,30 @@ class EKFSLAM:
         self.updates += 1
         if both:
             self.nis.append(nis)
+        return self._confirm(lid)
+
+    def _update_compiled(self, lid: int, j: int, zz: Array, R: Array) -> str | None:
+        """The code below for a mapped landmark (innovation, gate, correction in place) in one
+        compiled call (``_ekf_kernels.landmark_update``); None where it did not update (outside
+        the gate, degenerate): the readable code then decides (and raises) as it always does.
+        """
+        from nao_teach.estimation import _ekf_kernels as K  # noqa: PLC0415 - only when on
+
+        x, P = self._x, self._P
+        if not (P.flags.c_contiguous and x.flags.c_contiguous):
+            return None
+        gate = self._gate
+        if lid in self._tentative:  # a tentative one must pass its confirmation gate too
+            gate = min(gate, self._confirm_gate)
+        lin = self._lin(j)
+        fej = lin is not None
+        ldx, ldy = lin if fej else (0.0, 0.0)
+        z0, z1 = zz.tolist()
+        status, _, nis = K.landmark_update(x, P, z0, z1, self._o + 2 * j, R, fej, ldx, ldy, gate)
+        if status:
+            return None
+        self.updates += 1
+        self.nis.append(nis)
         return self._confirm(lid)
 
     def _steps_fej_update(self, js: int, m_first: Array, z: Array, R: Array):
