@@ -119,8 +119,8 @@ def test_every_update_of_a_walk_from_the_same_state(
         assert kernel_statuses.count(0) > 0.8 * statuses["updated"]
 
 
-def _two_landmarks(settings: SLAMSettings = SLAMSettings(confirm_sightings=1)) -> EKFSLAM:
-    f = EKFSLAM([0.0, 0.0, 0.0], np.diag([1e-4, 1e-4, 1e-5]), settings)
+def _two_landmarks() -> EKFSLAM:
+    f = EKFSLAM([0.0, 0.0, 0.0], np.diag([1e-4, 1e-4, 1e-5]), SLAMSettings(confirm_sightings=1))
     R = np.diag([0.03**2, 0.02**2])
     f.update_landmark(1, [1.0, 0.5], R)
     f.update_landmark(2, [2.0, -3.1], R)  # behind: bearings near ±π
