@@ -26,6 +26,7 @@ from enum import Enum
 
 import numpy as np
 
+from nao_teach import kernels
 from nao_teach.geometry import wrap_angle_scalar
 
 __all__ = [
@@ -111,6 +112,10 @@ def side_ranges(points_R, cover: float = SONAR_COVER, rear: float = np.radians(1
     (left, positive) and ``[-rear, -cover)`` (right); ``inf`` where nothing is seen.
     """
     p = np.asarray(points_R, dtype=float).reshape(-1, 2)
+    if kernels.enabled():  # the same numbers in one compiled pass (nao_teach.kernels)
+        from nao_teach.control import _avoidance_kernels as K  # noqa: PLC0415 - only when on
+
+        return K.side_ranges(p, float(cover), float(rear))
     if len(p) == 0:
         return float("inf"), float("inf")
     a = np.arctan2(p[:, 1], p[:, 0])

@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from nao_teach import hardware as hw
+from nao_teach import kernels
 from nao_teach.geometry import RayFan, ray_hits, wrap_angle_scalar
 
 from .world import World
@@ -254,6 +255,15 @@ def laser_table_count(
     # still drawn for all N_BEAMS (the seed's sequence), each beam keeping its own draw.
     i0, i1 = _angle_window(cfg.min_angle, cfg.max_angle)
     r = _true_scan(world)[0][i0:i1]
+    if kernels.enabled():  # the same numbers in one compiled pass (nao_teach.kernels)
+        from nao_teach.sim import _sensors_kernels as K  # noqa: PLC0415 - only when on
+
+        noise = r if rng is None else rng.standard_normal(N_BEAMS)[i0:i1]
+        return K.laser_table(
+            *(r, noise, rng is not None, cfg.sigma_near, cfg.sigma_far_frac),
+            *(float(cfg.min_length_mm), float(cfg.max_length_mm)),
+            *(_LASER_ANGLES[i0:i1], _LASER_DXY_T[i0:i1], N_BEAMS),
+        )
     if rng is not None:
         r = _noisy(r, rng.standard_normal(N_BEAMS)[i0:i1], cfg)
     mm = np.rint(r * 1000.0)  # inf (no hit) fails the length test

@@ -1,6 +1,8 @@
-"""The compiled ray cast (``nao_teach/_geometry_kernels.py``) against the readable
-:meth:`nao_teach.geometry.RayFan.cast_points`, with the kernels on and off: scans of the
-simulated worlds from random poses, and hand cases."""
+"""The compiled kernels of the sense phase against their readable code, with the kernels on
+and off: the ray cast (``nao_teach/_geometry_kernels.py``, :meth:`RayFan.cast_points`), the
+laser table (``sim/_sensors_kernels.py``, :func:`laser_table_count`) and the laser's side
+ranges (``control/_avoidance_kernels.py``, :func:`side_ranges`); scans of the simulated worlds
+from random poses, and hand cases."""
 
 from __future__ import annotations
 
@@ -10,6 +12,7 @@ import numpy as np
 import pytest
 
 from nao_teach import kernels
+from nao_teach.control.avoidance import side_ranges
 from nao_teach.geometry import RayFan
 from nao_teach.sim import sensors as S
 from nao_teach.sim.world import World
@@ -60,16 +63,46 @@ def test_scans_of_the_worlds_from_random_poses(scenario: str) -> None:
     assert hits > 300 * 100  # the casts did hit things
 
 
-def test_the_scan_table_is_the_same_with_the_kernels_on() -> None:
-    world = World("office", seed=0)
-    world.set_true_pose([1.0, 0.5, 0.3])
-    T0, k0 = S.laser_table_count(world, None, np.random.default_rng(3))
-    world2 = World("office", seed=0)
-    world2.set_true_pose([1.0, 0.5, 0.3])
-    with kernels.compiled():
-        T1, k1 = S.laser_table_count(world2, None, np.random.default_rng(3))
-    assert k0 == k1 > 50
-    np.testing.assert_array_equal(T1, T0)  # whole millimetres after rounding
+@pytest.mark.parametrize("scenario", ["aisl_lab", "office"])
+def test_scan_tables_and_side_ranges_of_the_worlds(scenario: str) -> None:
+    configs = [None, S.LaserConfig.paper(), S.LaserConfig(min_length_mm=500, max_length_mm=900)]
+    rng = np.random.default_rng(11)
+    seg = World(scenario).geometry().segments.reshape(-1, 2)
+    lo, hi = seg.min(axis=0), seg.max(axis=0)
+    worlds = {False: World(scenario, seed=0), True: World(scenario, seed=0)}  # own casts
+    passed = 0
+    for i in range(60):
+        X = [*rng.uniform(lo, hi), rng.uniform(-math.pi, math.pi)]
+        cfg, noisy = configs[i % 3], i % 2 == 0
+        out = []
+        for on, world in worlds.items():
+            world.set_true_pose(X)
+            with kernels.compiled(on):
+                T, k = S.laser_table_count(world, cfg, np.random.default_rng(i) if noisy else None)
+                sides = side_ranges(T[:k, 2:] / 1000.0)  # the points in R [m]
+            out.append((T, k, sides))
+        (T0, k0, s0), (T1, k1, s1) = out
+        assert k1 == k0 and type(k1) is int
+        np.testing.assert_array_equal(T1, T0)  # whole millimetres after rounding
+        assert s1 == s0
+        passed += k0
+    assert passed > 60 * 50
+
+
+def test_scan_table_hand_ranges(monkeypatch) -> None:
+    # half millimetres (rint rounds half to even), the detecting length's edges, misses, NaN
+    r = np.full(S.N_BEAMS, np.inf)
+    r[300:310] = [0.0205, 0.0215, 1.5005, 1.4995, 0.0195, 0.0, np.nan, 5.0, 1.0, 0.99999]
+    monkeypatch.setattr(S, "_true_scan", lambda world: (r, None))
+    for rng in (None, 0):
+        out = []
+        for on in (False, True):
+            with kernels.compiled(on):
+                gen = None if rng is None else np.random.default_rng(rng)
+                out.append(S.laser_table_count(None, None, gen))
+        (T0, k0), (T1, k1) = out
+        assert k1 == k0 >= 4
+        np.testing.assert_array_equal(T1, T0)
 
 
 FAN8 = RayFan(np.linspace(-math.pi, math.pi, 8, endpoint=False))
@@ -131,3 +164,24 @@ def test_a_wrong_kernel_would_be_caught(monkeypatch) -> None:
     pts, m, radii = _world_points(world)
     with pytest.raises(AssertionError):
         _same(*_both(FAN, S._URG_MAX, pts, m, radii))
+
+
+@pytest.mark.parametrize(
+    "points",
+    [
+        [],
+        [[0.0, 1.0]],  # left
+        [[0.0, -2.0], [-0.5, -1.0]],  # right, one of them behind the rear limit
+        [[1.0, 0.0], [1.0, 0.1]],  # ahead: inside the sonar cones
+        [[math.cos(1.0), math.sin(1.0)]],  # on the cover edge (excluded)
+        [[np.nan, 1.0], [np.inf, 1.0], [0.0, np.inf], [0.0, 0.5]],
+        [[1.0, 1.0], [-2.0, 2.0], [-3.0, -3.0], [4.0, -4.0]],  # exactly on the edges (45°, 135°)
+    ],
+)
+def test_side_ranges_hand_cases(points) -> None:
+    edges = (math.atan2(1.0, 1.0), math.atan2(1.0, -1.0))
+    for cover, rear in ((1.0, math.radians(120.0)), (-0.5, 2.0), edges):  # -0.5: sides overlap
+        ref = side_ranges(points, cover, rear)
+        with kernels.compiled():
+            got = side_ranges(points, cover, rear)
+        assert got == ref and all(type(v) is float for v in got)
