@@ -109,3 +109,101 @@ def landmark_update(x, P, z0, z1, lj, R, fej, ldx, ldy, gate):  # pragma: no cov
             if j != i:
                 P[j, i] -= d
     return 0, d2, v0 * v0 + v1 * v1
+
+
+@njit
+def predict_inplace(P, c, s, f02, f12, Q):  # pragma: no cover - compiled
+    """``_ekf_fast.predict_inplace``: ``P ← F P Fᵀ + F_u Q F_uᵀ`` in place (eq. 2; the map
+    stays), ``F_x = I`` plus ``f02``, ``f12`` in column 2, ``F_u = rot(θ) ⊕ 1`` at the prior
+    heading (``c, s = cos θ, sin θ``); Q (3, 3) read from its upper triangle."""
+    n = P.shape[0]
+    p00, p01, p02, p11, p12, p22 = P[0, 0], P[0, 1], P[0, 2], P[1, 1], P[1, 2], P[2, 2]
+    q00, q01, q02, q11, q12, q22 = Q[0, 0], Q[0, 1], Q[0, 2], Q[1, 1], Q[1, 2], Q[2, 2]
+    for j in range(3, n):  # (F P)[0] = P[0] + f02 P[2], then the transpose beyond the robot
+        P[0, j] += f02 * P[2, j]
+        P[1, j] += f12 * P[2, j]
+        P[j, 0], P[j, 1] = P[0, j], P[1, j]
+    a00, a01 = c * q00 - s * q01, c * q01 - s * q11
+    a10, a11 = s * q00 + c * q01, s * q01 + c * q11
+    w00, w01, w11 = a00 * c - a01 * s, a00 * s + a01 * c, a10 * s + a11 * c
+    b02, b12 = p02 + f02 * p22, p12 + f12 * p22  # (F P)[:2, 2]
+    n00 = p00 + f02 * (p02 + b02) + w00
+    n01 = p01 + f12 * p02 + f02 * b12 + w01
+    n11 = p11 + f12 * (p12 + b12) + w11
+    n02, n12 = b02 + c * q02 - s * q12, b12 + s * q02 + c * q12
+    P[0, 0], P[0, 1], P[0, 2], P[1, 1], P[1, 2], P[2, 2] = n00, n01, n02, n11, n12, p22 + q22
+    P[1, 0], P[2, 0], P[2, 1] = n01, n02, n12
+
+
+@njit
+def extra_states_transform(P, c, s, B, o):  # pragma: no cover - compiled
+    """The extra-states step of ``EKFSLAM._predict``: ``P ← T P Tᵀ`` with
+    ``T = I + E_r (F_u B) E_bᵀ`` (the pose's dependence on the extra states ``b = x[3:o]``),
+    then ``(P + Pᵀ) / 2``, in place; ``F_u = rot(θ) ⊕ 1`` (``c, s``), B (3, o − 3)."""
+    n = P.shape[0]
+    kb = o - 3
+    Mb = np.empty((3, kb))
+    for k in range(kb):  # rot @ B
+        Mb[0, k] = c * B[0, k] - s * B[1, k]
+        Mb[1, k] = s * B[0, k] + c * B[1, k]
+        Mb[2, k] = B[2, k]
+    for i in range(3):  # P[:3] += Mb @ P[b]
+        for j in range(n):
+            acc = 0.0
+            for k in range(kb):
+                acc += Mb[i, k] * P[3 + k, j]
+            P[i, j] += acc
+    for i in range(n):  # P[:, :3] += P[:, b] @ Mbᵀ (reads the columns b: not written here)
+        for j in range(3):
+            acc = 0.0
+            for k in range(kb):
+                acc += P[i, 3 + k] * Mb[j, k]
+            P[i, j] += acc
+    for i in range(n):
+        for j in range(i + 1, n):
+            v = 0.5 * (P[i, j] + P[j, i])
+            P[i, j] = v
+            P[j, i] = v
+
+
+@njit
+def gate_all(x, P, R, o, z0, z1, fej, lpx, lpy, lin_m):  # pragma: no cover - compiled
+    """``_ekf_fast.landmark_terms``' squared Mahalanobis distance of one measurement
+    ``[z0, z1]`` to each of the L landmarks (L,) (inf where S is not positive definite), H at
+    the first estimates (the propagated position ``lpx, lpy``, ``lin_m`` (L, 2)) when ``fej``."""
+    L = (x.shape[0] - o) // 2
+    out = np.empty(L)
+    px, py, th = x[0], x[1], x[2]
+    r00, r01, r11 = R[0, 0], R[0, 1], R[1, 1]
+    Pxx, Pxy, Pxt, Pyy, Pyt, Ptt = P[0, 0], P[0, 1], P[0, 2], P[1, 1], P[1, 2], P[2, 2]
+    if not fej:
+        lpx, lpy = px, py
+    for j in range(L):
+        lj = o + 2 * j
+        dx, dy = x[lj] - px, x[lj + 1] - py
+        r_hat = math.sqrt(dx * dx + dy * dy)
+        b_hat = math.atan2(dy, dx) - th
+        if fej:
+            dx, dy = lin_m[j, 0] - lpx, lin_m[j, 1] - lpy
+        u, v, t = dx * dx, dy * dy, dx * dy
+        q = u + v
+        r = math.sqrt(q)
+        cxx = Pxx - 2 * P[lj, 0] + P[lj, lj]
+        cyy = Pyy - 2 * P[lj + 1, 1] + P[lj + 1, lj + 1]
+        cxy = Pxy - P[lj + 1, 0] - P[lj, 1] + P[lj, lj + 1]
+        cxt, cyt = Pxt - P[lj, 2], Pyt - P[lj + 1, 2]
+        s00 = (u * cxx + 2 * t * cxy + v * cyy) / q + r00
+        s11 = (v * cxx - 2 * t * cxy + u * cyy) / (q * q) - 2 * (dy * cxt - dx * cyt) / q
+        s11 += Ptt + r11
+        s01 = (dx * cxt + dy * cyt - (t * (cxx - cyy) + (v - u) * cxy) / q) / r + r01
+        det = s00 * s11 - s01 * s01
+        if not (s00 > 0.0 and det > 0.0):
+            out[j] = math.inf
+            continue
+        w00, w01, w11 = s11 / det, -2.0 * s01 / det, s00 / det
+        n0 = z0 - r_hat
+        n1 = z1 - b_hat
+        if not -math.pi <= n1 < math.pi:
+            n1 = _wrap(n1)
+        out[j] = n0 * (w00 * n0 + w01 * n1) + w11 * n1 * n1
+    return out

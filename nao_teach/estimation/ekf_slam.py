@@ -1073,12 +1073,21 @@ class EKFSLAM:
             pose_new = (px + c * dx - s * dy, py + s * dx + c * dy, _wrap(th + dth))
             # F_x = I + [-(y' − y), x' − x] in column 2; FEJ: from the propagated pose instead
             rx, ry = (self._pose_lin[0], self._pose_lin[1]) if self._fej else (px, py)
-            rows = self._rows
-            if rows is None or rows.P is not P:
-                rows = self._rows = fast.RobotRows(P)
-            fast.predict_inplace(P, c, s, ry - pose_new[1], pose_new[0] - rx, Q, rows)
+            if kernels.enabled():  # the same arithmetic compiled (nao_teach.kernels)
+                from nao_teach.estimation import _ekf_kernels as K  # noqa: PLC0415
+
+                K.predict_inplace(P, c, s, ry - pose_new[1], pose_new[0] - rx, Q)
+            else:
+                rows = self._rows
+                if rows is None or rows.P is not P:
+                    rows = self._rows = fast.RobotRows(P)
+                fast.predict_inplace(P, c, s, ry - pose_new[1], pose_new[0] - rx, Q, rows)
             x[0], x[1], x[2] = pose_new
-        if B is not None:
+        if B is not None and kernels.enabled():
+            from nao_teach.estimation import _ekf_kernels as K  # noqa: PLC0415
+
+            K.extra_states_transform(P, c, s, B, self._o)
+        elif B is not None:
             # P ← T P Tᵀ with T = I + E_r (F_u B) E_bᵀ: the pose's dependence on b
             rot = self._rot  # F_u = rot(θ) ⊕ 1, in a kept array (cheaper than building it)
             rot[0, 0], rot[0, 1], rot[1, 0], rot[1, 1] = c, -s, s, c
@@ -1464,6 +1473,13 @@ class EKFSLAM:
     def _d2_all(self, z: Array, R: Array) -> list[float]:
         """L squared Mahalanobis distances of ``z`` to every mapped landmark, in one pass
         (the scan gate of :func:`~nao_teach.estimation._ekf_fast.scan_d2` with one row)."""
+        if kernels.enabled() and self._x.size <= fast.SCALAR_GATE_STATE:
+            from nao_teach.estimation import _ekf_kernels as K  # noqa: PLC0415 - only when on
+
+            z0, z1 = z.tolist()
+            lp = self._pose_lin
+            args = (z0, z1, self._fej, float(lp[0]), float(lp[1]), self._m_first)
+            return K.gate_all(self._x, self._P, R, self._o, *args).tolist()
         lin = (self._pose_lin, self._m_first) if self._fej else None
         rows, _ = fast.scan_d2(self._x, self._P, z[None], [z.tolist()], R, self._o, lin)
         return rows[0]

@@ -1,7 +1,9 @@
-"""The compiled landmark update (``nao_teach/estimation/_ekf_kernels.py``) against the readable
-``EKFSLAM.update_landmark`` (``sparse_innovation``, ``chol2``, the gates, ``_correct``), with
-the kernels on and off: every update of a simulated walk through the worlds' landmarks,
-compared step by step from the same state, and hand cases."""
+"""The compiled EKF-SLAM kernels (``nao_teach/estimation/_ekf_kernels.py``) against the
+readable code, with the kernels on and off: the landmark update (``EKFSLAM.update_landmark``:
+``sparse_innovation``, ``chol2``, the gates, ``_correct``), the prediction (``predict_inplace``
+and the extra states' transform of ``EKFSLAM._predict``) and the gate of an unlabelled
+measurement against the map (``update_unknown``'s ``_d2_all``). Every step of a simulated walk
+through the worlds' landmarks is compared from the same state; and hand cases."""
 
 from __future__ import annotations
 
@@ -12,7 +14,8 @@ import numpy as np
 import pytest
 
 from nao_teach import kernels
-from nao_teach.estimation.ekf_slam import EKFSLAM, SLAMSettings
+from nao_teach.estimation.ekf_slam import EKFSLAM, RobotExtraStates, SLAMSettings
+from nao_teach.mission.models import WALK_BIAS_NAMES, walk_bias_jacobian
 from nao_teach.sim.world import load_scenario
 
 pytest.importorskip("numba")
@@ -43,12 +46,14 @@ def kernel_statuses(monkeypatch) -> list[int]:
 
 
 def _clone(f: EKFSLAM) -> EKFSLAM:
-    """A deep copy (without the prediction's views of P, which hold a BLAS routine)."""
-    rows, f._rows = f._rows, None
-    try:
-        return copy.deepcopy(f)
-    finally:
-        f._rows = rows
+    """An independent copy of what an update or prediction changes (a deep copy costs ~10×)."""
+    g = copy.copy(f)
+    g._rows = None  # the prediction's views of P: rebuilt for the copy's P
+    g._x, g._P, g._m_first, g._rot = f._x.copy(), f._P.copy(), f._m_first.copy(), f._rot.copy()
+    g.id_to_index, g._index_to_id, g.nis = dict(f.id_to_index), list(f._index_to_id), list(f.nis)
+    g._tentative, g._delayed = copy.deepcopy(f._tentative), copy.deepcopy(f._delayed)
+    g._pose_lin = copy.copy(f._pose_lin)
+    return g
 
 
 def _same_filter(a: EKFSLAM, b: EKFSLAM) -> None:
@@ -65,7 +70,14 @@ def _same_filter(a: EKFSLAM, b: EKFSLAM) -> None:
     assert a.id_to_index == b.id_to_index and sorted(a._tentative) == sorted(b._tentative)
 
 
-def _walk(scenario: str, settings: SLAMSettings, seed: int, steps: int = 300):
+WALK_BIAS = RobotExtraStates(
+    WALK_BIAS_NAMES, np.zeros(4), np.diag([0.05, 0.02, 0.02, 0.05]) ** 2, walk_bias_jacobian
+)
+
+
+def _walk(
+    scenario: str, settings: SLAMSettings, seed: int, steps: int = 300, extra=None, on_predict=None
+):
     """Yield (filter, lid, z, R) of a noisy walk seeing the scenario's landmarks (3 m range),
     with 5 % range and 5 % bearing outliers; the caller updates the filter."""
     sc = load_scenario(scenario)
@@ -73,7 +85,7 @@ def _walk(scenario: str, settings: SLAMSettings, seed: int, steps: int = 300):
     centre = np.mean(list(L.values()), axis=0)
     rng = np.random.default_rng(seed)
     X = np.array(sc.start, dtype=float)
-    f = EKFSLAM(X, np.diag([1e-4, 1e-4, 1e-5]), settings)
+    f = EKFSLAM(X, np.diag([1e-4, 1e-4, 1e-5]), settings, extra=extra)
     R = np.diag([0.03**2, 0.02**2])
     Q = np.diag([0.02**2, 0.01**2, 0.01**2])
     for _ in range(steps):
@@ -83,7 +95,11 @@ def _walk(scenario: str, settings: SLAMSettings, seed: int, steps: int = 300):
         d = np.array([0.1, 0.0, turn])
         c, s = math.cos(X[2]), math.sin(X[2])
         X = X + [c * d[0] - s * d[1], s * d[0] + c * d[1], d[2]]
-        f.predict_odometry(d + rng.normal(0.0, [0.02, 0.01, 0.01]), Q)
+        odo = d + rng.normal(0.0, [0.02, 0.01, 0.01])
+        if on_predict is None:
+            f.predict_odometry(odo, Q)
+        else:
+            on_predict(f, odo, Q)
         for lid, m in L.items():
             dx, dy = m - X[:2]
             r = math.hypot(dx, dy)
@@ -117,6 +133,46 @@ def test_every_update_of_a_walk_from_the_same_state(
         assert not kernel_statuses
     else:  # the kernel did most updates itself
         assert kernel_statuses.count(0) > 0.8 * statuses["updated"]
+
+
+@pytest.mark.parametrize("extra", [None, WALK_BIAS])
+@pytest.mark.parametrize("name", ["default", "no_fej"])
+def test_every_prediction_and_gate_of_a_walk_from_the_same_state(name: str, extra) -> None:
+    checked = {"predict": 0, "gate": 0}
+
+    def predict_both(f: EKFSLAM, odo, Q) -> None:
+        ref = _clone(f)
+        with kernels.compiled():
+            f.predict_odometry(odo, Q)
+        ref.predict_odometry(odo, Q)
+        _same_filter(f, ref)
+        assert f._pose_lin == ref._pose_lin
+        checked["predict"] += 1
+
+    for f, lid, z, R in _walk("office", SETTINGS[name], 2, 150, extra, predict_both):
+        ref = _clone(f)
+        with kernels.compiled():
+            got = f.update_unknown(z, R, new_landmarks=False)
+            d2 = f._d2_all(z, R)
+        want = ref.update_unknown(z, R, new_landmarks=False)
+        assert got == want
+        _same_filter(f, ref)
+        d2_ref = ref._d2_all(z, R)
+        assert type(d2) is list and len(d2) == len(d2_ref)
+        np.testing.assert_allclose(d2, d2_ref, rtol=1e-12, atol=1e-12)
+        checked["gate"] += len(d2)
+        f.update_landmark(lid, z, R)  # the map grows (readable)
+    assert checked["predict"] == 150 and checked["gate"] > 1000, checked
+
+
+def test_a_landmark_whose_S_is_not_positive_definite_is_at_infinity() -> None:
+    f = _two_landmarks()
+    f._P[3:5, 3:5] = -np.eye(2)  # (not a covariance: S of landmark 1 is not definite)
+    R = np.diag([0.03**2, 0.02**2])
+    with kernels.compiled():
+        got = f._d2_all(np.array([1.0, 0.5]), R)
+    want = f._d2_all(np.array([1.0, 0.5]), R)
+    assert got[0] == want[0] == math.inf and got[1] == pytest.approx(want[1], rel=1e-12)
 
 
 def _two_landmarks() -> EKFSLAM:
