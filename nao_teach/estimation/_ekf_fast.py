@@ -165,6 +165,20 @@ def predict_inplace(
     axpy(r2, rows.r0, a=f02)  # (F P)[0] = P[0] + f02 P[2]
     axpy(r2, rows.r1, a=f12)
     rows.cross_dst[...] = rows.cross_T
+    n00, n01, n02, n11, n12, n22 = robot_block(
+        c, s, f02, f12, (p00, p01, p02, p11, p12, p22), (q00, q01, q02, q11, q12, q22)
+    )
+    # nine scalar writes cost less than numpy parsing one nested tuple
+    P[0, 0], P[0, 1], P[0, 2], P[1, 1], P[1, 2], P[2, 2] = n00, n01, n02, n11, n12, n22
+    P[1, 0], P[2, 0], P[2, 1] = n01, n02, n12
+
+
+def robot_block(c: float, s: float, f02: float, f12: float, p: tuple, q: tuple) -> tuple:
+    """The robot block ``(F P Fᵀ + F_u Q F_uᵀ)[:3, :3]`` of :func:`predict_inplace` in scalars:
+    its upper triangle ``(n00, n01, n02, n11, n12, n22)`` from P's and Q's, ``p`` and ``q``
+    (six floats each). Plain arithmetic: the compiled kernel compiles this very function."""
+    p00, p01, p02, p11, p12, p22 = p
+    q00, q01, q02, q11, q12, q22 = q
     # F_u Q F_uᵀ: the rotation of Q's (x, y) block and of its cross terms with θ
     a00, a01 = c * q00 - s * q01, c * q01 - s * q11
     a10, a11 = s * q00 + c * q01, s * q01 + c * q11
@@ -174,9 +188,7 @@ def predict_inplace(
     n01 = p01 + f12 * p02 + f02 * b12 + w01
     n11 = p11 + f12 * (p12 + b12) + w11
     n02, n12 = b02 + c * q02 - s * q12, b12 + s * q02 + c * q12
-    # nine scalar writes cost less than numpy parsing one nested tuple
-    P[0, 0], P[0, 1], P[0, 2], P[1, 1], P[1, 2], P[2, 2] = n00, n01, n02, n11, n12, p22 + q22
-    P[1, 0], P[2, 0], P[2, 1] = n01, n02, n12
+    return n00, n01, n02, n11, n12, p22 + q22
 
 
 def sparse_innovation(x, P, z, lj, R, lin=None):

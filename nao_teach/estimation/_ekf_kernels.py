@@ -14,9 +14,13 @@ import math
 
 import numpy as np
 
+from nao_teach.estimation._ekf_fast import robot_block
 from nao_teach.kernels import njit
 
 _TWO_PI = 2.0 * math.pi
+
+#: the readable robot block of ``_ekf_fast.predict_inplace``, compiled (one source for both)
+_robot_block = njit(robot_block)
 
 
 @njit
@@ -123,15 +127,10 @@ def predict_inplace(P, c, s, f02, f12, Q):  # pragma: no cover - compiled
         P[0, j] += f02 * P[2, j]
         P[1, j] += f12 * P[2, j]
         P[j, 0], P[j, 1] = P[0, j], P[1, j]
-    a00, a01 = c * q00 - s * q01, c * q01 - s * q11
-    a10, a11 = s * q00 + c * q01, s * q01 + c * q11
-    w00, w01, w11 = a00 * c - a01 * s, a00 * s + a01 * c, a10 * s + a11 * c
-    b02, b12 = p02 + f02 * p22, p12 + f12 * p22  # (F P)[:2, 2]
-    n00 = p00 + f02 * (p02 + b02) + w00
-    n01 = p01 + f12 * p02 + f02 * b12 + w01
-    n11 = p11 + f12 * (p12 + b12) + w11
-    n02, n12 = b02 + c * q02 - s * q12, b12 + s * q02 + c * q12
-    P[0, 0], P[0, 1], P[0, 2], P[1, 1], P[1, 2], P[2, 2] = n00, n01, n02, n11, n12, p22 + q22
+    n00, n01, n02, n11, n12, n22 = _robot_block(
+        c, s, f02, f12, (p00, p01, p02, p11, p12, p22), (q00, q01, q02, q11, q12, q22)
+    )
+    P[0, 0], P[0, 1], P[0, 2], P[1, 1], P[1, 2], P[2, 2] = n00, n01, n02, n11, n12, n22
     P[1, 0], P[2, 0], P[2, 1] = n01, n02, n12
 
 
