@@ -27,6 +27,8 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from nao_teach import kernels
+
 __all__ = ["fit", "kmeans_plus_plus"]
 
 Array = NDArray[np.float64]
@@ -134,6 +136,12 @@ def _kmeans_plus_plus(
     """
     n = X.shape[0]
     L = int(n_trials) if n_trials is not None else 2 + int(math.log(k))
+    if kernels.enabled() and XaT.dtype == np.float32:  # compiled (nao_teach.kernels)
+        from . import _kmeans_kernels as K  # noqa: PLC0415 - only when on
+
+        seeds = K.kmeans_plus_plus(X, XaT, XaM, k, B, rng, L, tau)
+        if seeds is not None:
+            return seeds
     x2 = XaM[:, -1]
     dt = XaT.dtype
     rows = np.arange(B)
@@ -218,6 +226,13 @@ def _lloyd(
     rounds run (B,); the means in the dtype and frame of ``Xa`` (X − offset).
     """
     B, k, d = init.shape
+    if kernels.enabled() and Xa.dtype == np.float32 and d == 2:  # compiled (nao_teach.kernels)
+        from . import _kmeans_kernels as K  # noqa: PLC0415 - only when on
+
+        m0 = (init if offset is None else init - offset).astype(np.float32)
+        *done, emptied = K.lloyd(Xa, XaT, m0, max_iter, float(limit))
+        if not emptied:  # (an emptied cluster: the numpy code re-seeds it)
+            return tuple(done)
     n = X.shape[0]
     dt = Xa.dtype
     # Buffers for the whole batch; with A restarts still running, rows [0, k*A) are used.
