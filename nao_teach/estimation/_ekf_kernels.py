@@ -206,3 +206,20 @@ def gate_all(x, P, R, o, z0, z1, fej, lpx, lpy, lin_m):  # pragma: no cover - co
             n1 = _wrap(n1)
         out[j] = n0 * (w00 * n0 + w01 * n1) + w11 * n1 * n1
     return out
+
+
+@njit
+def heading_update(x, P, nu, l11):  # pragma: no cover - compiled
+    """The correction of ``EKFSLAM.update_heading`` (``H = e_θ``, ``S = l11²``) in place:
+    ``U = P[:, 2] / l11``, ``x += U ν / l11`` (θ wrapped), ``P −= U Uᵀ`` (exactly symmetric)."""
+    n = x.shape[0]
+    U = np.empty(n)
+    for i in range(n):
+        U[i] = P[i, 2] / l11
+    w = nu / l11
+    for i in range(n):
+        x[i] += U[i] * w
+    x[2] = _wrap(x[2])
+    for i in range(n):
+        for j in range(n):
+            P[i, j] -= U[i] * U[j]

@@ -1386,6 +1386,12 @@ class EKFSLAM:
         if not S > 0.0:
             raise ValueError("S = H P Hᵀ + R: not positive definite")
         l11 = math.sqrt(S)  # S = l11², as fast.correct factors a 1x1 S
+        if kernels.enabled():  # the same arithmetic compiled (nao_teach.kernels)
+            from nao_teach.estimation import _ekf_kernels as K  # noqa: PLC0415 - only when on
+
+            K.heading_update(x, P, nu, l11)
+            self.updates += 1
+            return "updated"
         U = P[:, 2] / l11  # P Hᵀ / l11 (a new array: P changes below)
         x += U * (nu / l11)  # eq. 5: K ν = U w, w = ν / l11
         x[2] = _wrap(x.item(2))

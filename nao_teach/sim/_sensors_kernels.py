@@ -49,3 +49,20 @@ def laser_table(  # pragma: no cover - compiled
             T[k, 3] = np.rint(mm * dxy[i, 1])
             k += 1
     return T, k
+
+
+@njit
+def cone_near(r, beams, cx, cy2, split):  # pragma: no cover - compiled
+    """The nearest squared distance (left, right) of :func:`nao_teach.sim.sensors.sonar`:
+    ``_cone_d2`` (``(r − c_x)² + c_y²`` per cone beam, from the chest transducer) and the
+    minimum of each cone (beams ``[0, split)`` left, the rest right), in one pass."""
+    left = np.inf
+    right = np.inf
+    for i in range(beams.shape[0]):
+        d = r[beams[i]] - cx[i]
+        d = d * d + cy2[i]
+        if i < split:
+            left = min(left, d)
+        else:
+            right = min(right, d)
+    return left, right

@@ -372,8 +372,14 @@ def sonar(
     estimate beyond (:func:`sonar_limits`). With ``rng`` a 1 cm Gaussian noise is added to
     in-range echoes (5 % of the distance to estimates).
     """
-    d2 = _cone_d2(world)
-    near = (d2[:_SONAR_SPLIT].min(), d2[_SONAR_SPLIT:].min())
+    if kernels.enabled():  # the same numbers in one compiled pass (nao_teach.kernels)
+        from nao_teach.sim import _sensors_kernels as K  # noqa: PLC0415 - only when on
+
+        r = _true_scan(world)[0]
+        near = K.cone_near(r, _SONAR_BEAMS, _SONAR_CX, _SONAR_CY2, _SONAR_SPLIT)
+    else:
+        d2 = _cone_d2(world)
+        near = (d2[:_SONAR_SPLIT].min(), d2[_SONAR_SPLIT:].min())
     left, right = (_echo(math.sqrt(float(n2)), rng, profile) for n2 in near)
     return left, right
 

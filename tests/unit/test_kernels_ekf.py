@@ -2,7 +2,8 @@
 readable code, with the kernels on and off: the landmark update (``EKFSLAM.update_landmark``:
 ``sparse_innovation``, ``chol2``, the gates, ``_correct``), the prediction (``predict_inplace``
 and the extra states' transform of ``EKFSLAM._predict``) and the gate of an unlabelled
-measurement against the map (``update_unknown``'s ``_d2_all``). Every step of a simulated walk
+measurement against the map (``update_unknown``'s ``_d2_all``) and the heading update
+(``update_heading``). Every step of a simulated walk
 through the worlds' landmarks is compared from the same state; and hand cases."""
 
 from __future__ import annotations
@@ -163,6 +164,24 @@ def test_every_prediction_and_gate_of_a_walk_from_the_same_state(name: str, extr
         checked["gate"] += len(d2)
         f.update_landmark(lid, z, R)  # the map grows (readable)
     assert checked["predict"] == 150 and checked["gate"] > 1000, checked
+
+
+@pytest.mark.parametrize("extra", [None, WALK_BIAS])
+def test_every_heading_update_of_a_walk_from_the_same_state(extra) -> None:
+    rng = np.random.default_rng(4)
+    statuses = []
+    for f, lid, z, R in _walk("aisl_lab", SETTINGS["mission"], 3, 150, extra):
+        nu, var = rng.normal(0.0, 0.02), rng.uniform(1e-5, 1e-3)
+        if rng.random() < 0.1:
+            nu += 1.0  # outside the gate
+        ref = _clone(f)
+        with kernels.compiled():
+            got = f.update_heading(nu, var)
+        assert got == ref.update_heading(nu, var)
+        _same_filter(f, ref)
+        statuses.append(got)
+        f.update_landmark(lid, z, R)
+    assert statuses.count("updated") > 100 and "rejected" in statuses
 
 
 def test_a_landmark_whose_S_is_not_positive_definite_is_at_infinity() -> None:

@@ -1,6 +1,7 @@
 """The compiled kernels of the sense phase against their readable code, with the kernels on
 and off: the ray cast (``nao_teach/_geometry_kernels.py``, :meth:`RayFan.cast_points`), the
-laser table (``sim/_sensors_kernels.py``, :func:`laser_table_count`) and the laser's side
+laser table and the sonar cones (``sim/_sensors_kernels.py``, :func:`laser_table_count`,
+:func:`sonar`) and the laser's side
 ranges (``control/_avoidance_kernels.py``, :func:`side_ranges`); scans of the simulated worlds
 from random poses, and hand cases."""
 
@@ -64,7 +65,7 @@ def test_scans_of_the_worlds_from_random_poses(scenario: str) -> None:
 
 
 @pytest.mark.parametrize("scenario", ["aisl_lab", "office"])
-def test_scan_tables_and_side_ranges_of_the_worlds(scenario: str) -> None:
+def test_scan_tables_sonar_and_side_ranges_of_the_worlds(scenario: str) -> None:
     configs = [None, S.LaserConfig.paper(), S.LaserConfig(min_length_mm=500, max_length_mm=900)]
     rng = np.random.default_rng(11)
     seg = World(scenario).geometry().segments.reshape(-1, 2)
@@ -81,10 +82,14 @@ def test_scan_tables_and_side_ranges_of_the_worlds(scenario: str) -> None:
                 T, k = S.laser_table_count(world, cfg, np.random.default_rng(i) if noisy else None)
                 sides = side_ranges(T[:k, 2:] / 1000.0)  # the points in R [m]
             out.append((T, k, sides))
-        (T0, k0, s0), (T1, k1, s1) = out
+            for profile in ("nao4", "nao5"):
+                with kernels.compiled(on):
+                    out[-1] += (S.sonar(world, np.random.default_rng(i), profile=profile),)
+        (T0, k0, s0, *e0), (T1, k1, s1, *e1) = out
         assert k1 == k0 and type(k1) is int
         np.testing.assert_array_equal(T1, T0)  # whole millimetres after rounding
         assert s1 == s0
+        assert e1 == e0 and all(type(v) is float for e in e1 for v in e)  # the sonar echoes
         passed += k0
     assert passed > 60 * 50
 
