@@ -66,3 +66,51 @@ def cone_near(r, beams, cx, cy2, split):  # pragma: no cover - compiled
         else:
             right = min(right, d)
     return left, right
+
+
+@njit
+def centre_ray_visible(  # pragma: no cover - compiled
+    segments, circles, prim_lm, prim_h, ox, oy, dx, dy, lid, cam_h, k, dj
+):
+    """Whether :func:`nao_teach.sim.sensors.landmark_detections` sees landmark ``lid`` along
+    its centre ray (origin ``o``, unit direction ``d``): ``_centre_ray_hits`` of every primitive
+    (segments (m, 2, 2), circles (k, 3)), the landmark's own nearest hit ``t_self`` (finite),
+    and no nearer primitive of another owner rising to ``cam_h + k t / dj`` (the line of sight
+    to the landmark's mid-height)."""
+    m = segments.shape[0]
+    q = m + circles.shape[0]
+    t_row = np.empty(q)
+    for p in range(m):
+        x0, y0 = segments[p, 0, 0], segments[p, 0, 1]
+        ex, ey = segments[p, 1, 0] - x0, segments[p, 1, 1] - y0
+        ax, ay = x0 - ox, y0 - oy
+        den = dx * ey - dy * ex
+        t_row[p] = np.inf
+        if den == 0.0:
+            continue
+        inv = 1.0 / den
+        t = (ax * ey - ay * ex) * inv
+        u = (ax * dy - ay * dx) * inv
+        if t > 1e-9 and 0.0 <= u <= 1.0:
+            t_row[p] = t
+    for p in range(m, q):
+        cx, cy, r = circles[p - m, 0], circles[p - m, 1], circles[p - m, 2]
+        ocx, ocy = ox - cx, oy - cy
+        b = dx * ocx + dy * ocy
+        c = ocx * ocx + ocy * ocy - r * r
+        disc = b * b - c
+        t_row[p] = np.inf
+        if disc >= 0.0:
+            t = -b - np.sqrt(disc)
+            if t > 1e-9 and c > 0.0:
+                t_row[p] = t
+    t_self = np.inf
+    for p in range(q):
+        if prim_lm[p] == lid and t_row[p] < t_self:
+            t_self = t_row[p]
+    if not t_self < np.inf:
+        return False
+    for p in range(q):
+        if prim_lm[p] != lid and t_row[p] < t_self and prim_h[p] >= cam_h + k * t_row[p] / dj:
+            return False
+    return True

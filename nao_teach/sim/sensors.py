@@ -503,22 +503,32 @@ def landmark_detections(
     ang = np.array([th + a for a in alpha])  # the centre rays, as ray_hits turns them
     dxs, dys = np.cos(ang).tolist(), np.sin(ang).tolist()
     prim_lm, prim_h = g.ray_terms[2:]
+    K = None
+    if kernels.enabled():  # the visibility test compiled (nao_teach.kernels)
+        from nao_teach.sim import _sensors_kernels as K  # noqa: PLC0415 - only when on
     out = []
     for row, j in enumerate(idx):
         lm = sc.landmarks[j]
-        t_row = _centre_ray_hits(g, ox, oy, dxs[row], dys[row])
-        t_self = min([t for t, i in zip(t_row, prim_lm, strict=True) if i == lm.id] or [math.inf])
-        if not math.isfinite(t_self):
-            continue
-        # Occluded when something nearer on the centre ray rises above the line of sight from
-        # the camera to the landmark's mid-height (a low box does not hide a tall landmark).
-        k, dj = lm.height / 2.0 - cam.height, d[j]
-        if any(
-            h >= cam.height + k * t / dj
-            for t, i, h in zip(t_row, prim_lm, prim_h, strict=True)
-            if i != lm.id and t < t_self
-        ):
-            continue
+        if K is not None:
+            k, dj = lm.height / 2.0 - cam.height, d[j]
+            terms = (g.segments, g.circles, g.landmark_ids, g.heights, ox, oy)
+            if not K.centre_ray_visible(*terms, dxs[row], dys[row], lm.id, cam.height, k, dj):
+                continue
+        else:
+            t_row = _centre_ray_hits(g, ox, oy, dxs[row], dys[row])
+            t_lm = [t for t, i in zip(t_row, prim_lm, strict=True) if i == lm.id]
+            t_self = min(t_lm or [math.inf])
+            if not math.isfinite(t_self):
+                continue
+            # Occluded when something nearer on the centre ray rises above the line of sight
+            # from the camera to the landmark's mid-height (a low box does not hide a tall one).
+            k, dj = lm.height / 2.0 - cam.height, d[j]
+            if any(
+                h >= cam.height + k * t / dj
+                for t, i, h in zip(t_row, prim_lm, prim_h, strict=True)
+                if i != lm.id and t < t_self
+            ):
+                continue
         a, b, sx = alpha[row], beta[j], size[j]
         if rng is not None:
             n = rng.standard_normal(3)

@@ -1,7 +1,7 @@
 """The compiled kernels of the sense phase against their readable code, with the kernels on
 and off: the ray cast (``nao_teach/_geometry_kernels.py``, :meth:`RayFan.cast_points`), the
-laser table and the sonar cones (``sim/_sensors_kernels.py``, :func:`laser_table_count`,
-:func:`sonar`) and the laser's side
+laser table, the sonar cones and the camera's visibility test (``sim/_sensors_kernels.py``:
+:func:`laser_table_count`, :func:`sonar`, :func:`landmark_detections`) and the laser's side
 ranges (``control/_avoidance_kernels.py``, :func:`side_ranges`); scans of the simulated worlds
 from random poses, and hand cases."""
 
@@ -190,3 +190,22 @@ def test_side_ranges_hand_cases(points) -> None:
         with kernels.compiled():
             got = side_ranges(points, cover, rear)
         assert got == ref and all(type(v) is float for v in got)
+
+
+@pytest.mark.parametrize("scenario", ["aisl_lab", "office"])
+def test_camera_detections_of_the_worlds(scenario: str) -> None:
+    worlds = {False: World(scenario, seed=0), True: World(scenario, seed=0)}
+    seg = worlds[False].geometry().segments.reshape(-1, 2)
+    lo, hi = seg.min(axis=0), seg.max(axis=0)
+    rng = np.random.default_rng(13)
+    seen = 0
+    for i in range(300):
+        X = [*rng.uniform(lo, hi), rng.uniform(-math.pi, math.pi)]
+        out = []
+        for on, world in worlds.items():
+            world.set_true_pose(X)
+            with kernels.compiled(on):
+                out.append(S.landmark_detections(world, None, np.random.default_rng(i)))
+        assert out[1] == out[0]  # the same marks, the same noise draws
+        seen += len(out[0])
+    assert seen > 50
