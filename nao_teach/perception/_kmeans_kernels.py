@@ -181,6 +181,14 @@ def seed_picks(XaT, XaM, k, L, tau, first, U):  # pragma: no cover - compiled
 
 
 @njit
+def _copy2(src, dst):  # pragma: no cover - compiled
+    """``dst[...] = src`` of two (k, d) arrays."""
+    for i in range(src.shape[0]):
+        for e in range(src.shape[1]):
+            dst[i, e] = src[i, e]
+
+
+@njit
 def lloyd(Xa, XaT, means0, max_iter, limit):  # pragma: no cover - compiled
     """``_kmeans_batch._lloyd`` (float32) of all restarts, from ``means0`` (B, k, d) float32
     in Xa's frame; ``limit`` the convergence bound of the squared shift (compared in float32,
@@ -206,14 +214,14 @@ def lloyd(Xa, XaT, means0, max_iter, limit):  # pragma: no cover - compiled
     m = np.empty((k, d), dtype=np.float32)
     new = np.empty((k, d), dtype=np.float32)
     for b in range(B):  # restarts are independent: one at a time
-        m[:, :] = means0[b]
+        _copy2(means0[b], m)
         done = False
         for it in range(1, max_iter + 1):
             for i in range(k):
                 Ma[i, 0] = np.float32(m[i, 0] * np.float32(-2.0))
                 Ma[i, 1] = np.float32(m[i, 1] * np.float32(-2.0))
                 Ma[i, 2] = np.float32(np.float32(m[i, 0] * m[i, 0]) + np.float32(m[i, 1] * m[i, 1]))
-            sums[:, :] = 0.0
+            sums.fill(0.0)
             if k == 2:  # x is nearer m0 iff s0 − s1 ≤ 0; S_1's sums: all minus S_0's
                 g0 = np.float32(Ma[0, 0] - Ma[1, 0])
                 g1 = np.float32(Ma[0, 1] - Ma[1, 1])
@@ -247,14 +255,14 @@ def lloyd(Xa, XaT, means0, max_iter, limit):  # pragma: no cover - compiled
                     q = np.float32(q + np.float32(df * df)) if e else np.float32(df * df)
                 shift = np.float32(shift + q)
             if it == max_iter:
-                prev[b] = m
+                _copy2(m, prev[b])
             if shift <= lim:
-                out[b] = new
-                prev[b] = m
+                _copy2(new, out[b])
+                _copy2(m, prev[b])
                 n_iter[b] = it
                 done = True
                 break
-            m[:, :] = new
+            _copy2(new, m)
         if not done:
-            out[b] = m
+            _copy2(m, out[b])
     return out, prev, n_iter, False
