@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from nao_teach import kernels
 from nao_teach.checks import covariance, finite_real, finite_vector, one_of
 from nao_teach.estimation import _ekf_fast as fast
 from nao_teach.estimation.association import (
@@ -1072,12 +1073,21 @@ class EKFSLAM:
             pose_new = (px + c * dx - s * dy, py + s * dx + c * dy, _wrap(th + dth))
             # F_x = I + [-(y' − y), x' − x] in column 2; FEJ: from the propagated pose instead
             rx, ry = (self._pose_lin[0], self._pose_lin[1]) if self._fej else (px, py)
-            rows = self._rows
-            if rows is None or rows.P is not P:
-                rows = self._rows = fast.RobotRows(P)
-            fast.predict_inplace(P, c, s, ry - pose_new[1], pose_new[0] - rx, Q, rows)
+            if kernels.enabled():  # the same arithmetic compiled (nao_teach.kernels)
+                from nao_teach.estimation import _ekf_kernels as K  # noqa: PLC0415
+
+                K.predict_inplace(P, c, s, ry - pose_new[1], pose_new[0] - rx, Q)
+            else:
+                rows = self._rows
+                if rows is None or rows.P is not P:
+                    rows = self._rows = fast.RobotRows(P)
+                fast.predict_inplace(P, c, s, ry - pose_new[1], pose_new[0] - rx, Q, rows)
             x[0], x[1], x[2] = pose_new
-        if B is not None:
+        if B is not None and kernels.enabled():
+            from nao_teach.estimation import _ekf_kernels as K  # noqa: PLC0415
+
+            K.extra_states_transform(P, c, s, B, self._o)
+        elif B is not None:
             # P ← T P Tᵀ with T = I + E_r (F_u B) E_bᵀ: the pose's dependence on b
             rot = self._rot  # F_u = rot(θ) ⊕ 1, in a kept array (cheaper than building it)
             rot[0, 0], rot[0, 1], rot[1, 0], rot[1, 1] = c, -s, s, c
@@ -1192,6 +1202,10 @@ class EKFSLAM:
             S = 0.5 * (S + S.T)
         elif lid in self.id_to_index:
             j = self.id_to_index[lid]
+            if kernels.enabled() and self.steps is None and not self.settings.joseph:
+                done = self._update_compiled(lid, j, zz, R)
+                if done is not None:
+                    return done
             # S exactly symmetric by construction
             nu, S, PHt = fast.sparse_innovation(x, P, zz, self._o + 2 * j, R, self._lin(j))
         else:
@@ -1244,6 +1258,30 @@ class EKFSLAM:
         self.updates += 1
         if both:
             self.nis.append(nis)
+        return self._confirm(lid)
+
+    def _update_compiled(self, lid: int, j: int, zz: Array, R: Array) -> str | None:
+        """The code below for a mapped landmark (innovation, gate, correction in place) in one
+        compiled call (``_ekf_kernels.landmark_update``); None where it did not update (outside
+        the gate, degenerate): the readable code then decides (and raises) as it always does.
+        """
+        from nao_teach.estimation import _ekf_kernels as K  # noqa: PLC0415 - only when on
+
+        x, P = self._x, self._P
+        if not (P.flags.c_contiguous and x.flags.c_contiguous):
+            return None
+        gate = self._gate
+        if lid in self._tentative:  # a tentative one must pass its confirmation gate too
+            gate = min(gate, self._confirm_gate)
+        lin = self._lin(j)
+        fej = lin is not None
+        ldx, ldy = lin if fej else (0.0, 0.0)
+        z0, z1 = zz.tolist()
+        status, _, nis = K.landmark_update(x, P, z0, z1, self._o + 2 * j, R, fej, ldx, ldy, gate)
+        if status:
+            return None
+        self.updates += 1
+        self.nis.append(nis)
         return self._confirm(lid)
 
     def _steps_fej_update(self, js: int, m_first: Array, z: Array, R: Array):
@@ -1348,6 +1386,12 @@ class EKFSLAM:
         if not S > 0.0:
             raise ValueError("S = H P Hᵀ + R: not positive definite")
         l11 = math.sqrt(S)  # S = l11², as fast.correct factors a 1x1 S
+        if kernels.enabled():  # the same arithmetic compiled (nao_teach.kernels)
+            from nao_teach.estimation import _ekf_kernels as K  # noqa: PLC0415 - only when on
+
+            K.heading_update(x, P, nu, l11)
+            self.updates += 1
+            return "updated"
         U = P[:, 2] / l11  # P Hᵀ / l11 (a new array: P changes below)
         x += U * (nu / l11)  # eq. 5: K ν = U w, w = ν / l11
         x[2] = _wrap(x.item(2))
@@ -1435,6 +1479,13 @@ class EKFSLAM:
     def _d2_all(self, z: Array, R: Array) -> list[float]:
         """L squared Mahalanobis distances of ``z`` to every mapped landmark, in one pass
         (the scan gate of :func:`~nao_teach.estimation._ekf_fast.scan_d2` with one row)."""
+        if kernels.enabled() and self._x.size <= fast.SCALAR_GATE_STATE:
+            from nao_teach.estimation import _ekf_kernels as K  # noqa: PLC0415 - only when on
+
+            z0, z1 = z.tolist()
+            lp = self._pose_lin
+            args = (z0, z1, self._fej, float(lp[0]), float(lp[1]), self._m_first)
+            return K.gate_all(self._x, self._P, R, self._o, *args).tolist()
         lin = (self._pose_lin, self._m_first) if self._fej else None
         rows, _ = fast.scan_d2(self._x, self._P, z[None], [z.tolist()], R, self._o, lin)
         return rows[0]

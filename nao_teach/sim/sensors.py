@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from nao_teach import hardware as hw
+from nao_teach import kernels
 from nao_teach.geometry import RayFan, ray_hits, wrap_angle_scalar
 
 from .world import World
@@ -254,6 +255,15 @@ def laser_table_count(
     # still drawn for all N_BEAMS (the seed's sequence), each beam keeping its own draw.
     i0, i1 = _angle_window(cfg.min_angle, cfg.max_angle)
     r = _true_scan(world)[0][i0:i1]
+    if kernels.enabled():  # the same numbers in one compiled pass (nao_teach.kernels)
+        from nao_teach.sim import _sensors_kernels as K  # noqa: PLC0415 - only when on
+
+        noise = r if rng is None else rng.standard_normal(N_BEAMS)[i0:i1]
+        return K.laser_table(
+            *(r, noise, rng is not None, cfg.sigma_near, cfg.sigma_far_frac),
+            *(float(cfg.min_length_mm), float(cfg.max_length_mm)),
+            *(_LASER_ANGLES[i0:i1], _LASER_DXY_T[i0:i1], N_BEAMS),
+        )
     if rng is not None:
         r = _noisy(r, rng.standard_normal(N_BEAMS)[i0:i1], cfg)
     mm = np.rint(r * 1000.0)  # inf (no hit) fails the length test
@@ -362,8 +372,14 @@ def sonar(
     estimate beyond (:func:`sonar_limits`). With ``rng`` a 1 cm Gaussian noise is added to
     in-range echoes (5 % of the distance to estimates).
     """
-    d2 = _cone_d2(world)
-    near = (d2[:_SONAR_SPLIT].min(), d2[_SONAR_SPLIT:].min())
+    if kernels.enabled():  # the same numbers in one compiled pass (nao_teach.kernels)
+        from nao_teach.sim import _sensors_kernels as K  # noqa: PLC0415 - only when on
+
+        r = _true_scan(world)[0]
+        near = K.cone_near(r, _SONAR_BEAMS, _SONAR_CX, _SONAR_CY2, _SONAR_SPLIT)
+    else:
+        d2 = _cone_d2(world)
+        near = (d2[:_SONAR_SPLIT].min(), d2[_SONAR_SPLIT:].min())
     left, right = (_echo(math.sqrt(float(n2)), rng, profile) for n2 in near)
     return left, right
 
@@ -487,22 +503,32 @@ def landmark_detections(
     ang = np.array([th + a for a in alpha])  # the centre rays, as ray_hits turns them
     dxs, dys = np.cos(ang).tolist(), np.sin(ang).tolist()
     prim_lm, prim_h = g.ray_terms[2:]
+    K = None
+    if kernels.enabled():  # the visibility test compiled (nao_teach.kernels)
+        from nao_teach.sim import _sensors_kernels as K  # noqa: PLC0415 - only when on
     out = []
     for row, j in enumerate(idx):
         lm = sc.landmarks[j]
-        t_row = _centre_ray_hits(g, ox, oy, dxs[row], dys[row])
-        t_self = min([t for t, i in zip(t_row, prim_lm, strict=True) if i == lm.id] or [math.inf])
-        if not math.isfinite(t_self):
-            continue
-        # Occluded when something nearer on the centre ray rises above the line of sight from
-        # the camera to the landmark's mid-height (a low box does not hide a tall landmark).
-        k, dj = lm.height / 2.0 - cam.height, d[j]
-        if any(
-            h >= cam.height + k * t / dj
-            for t, i, h in zip(t_row, prim_lm, prim_h, strict=True)
-            if i != lm.id and t < t_self
-        ):
-            continue
+        if K is not None:
+            k, dj = lm.height / 2.0 - cam.height, d[j]
+            terms = (g.segments, g.circles, g.landmark_ids, g.heights, ox, oy)
+            if not K.centre_ray_visible(*terms, dxs[row], dys[row], lm.id, cam.height, k, dj):
+                continue
+        else:
+            t_row = _centre_ray_hits(g, ox, oy, dxs[row], dys[row])
+            t_lm = [t for t, i in zip(t_row, prim_lm, strict=True) if i == lm.id]
+            t_self = min(t_lm or [math.inf])
+            if not math.isfinite(t_self):
+                continue
+            # Occluded when something nearer on the centre ray rises above the line of sight
+            # from the camera to the landmark's mid-height (a low box does not hide a tall one).
+            k, dj = lm.height / 2.0 - cam.height, d[j]
+            if any(
+                h >= cam.height + k * t / dj
+                for t, i, h in zip(t_row, prim_lm, prim_h, strict=True)
+                if i != lm.id and t < t_self
+            ):
+                continue
         a, b, sx = alpha[row], beta[j], size[j]
         if rng is not None:
             n = rng.standard_normal(3)
