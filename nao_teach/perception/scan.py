@@ -16,6 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .. import kernels
+
 __all__ = [
     "split_at_corners",
     "wall_directions",
@@ -395,6 +397,11 @@ def _wall_directions(
 ) -> Array:
     """:func:`wall_directions` of the segments ``P[a:b]`` of ``bounds``, their
     :func:`_segment_ends` given."""
+    if kernels.enabled():  # the same arithmetic in one compiled call (_scan_kernels)
+        from . import _scan_kernels  # noqa: PLC0415 - imports numba: only when turned on
+
+        B = np.array(bounds, dtype=np.int64).reshape(-1, 2)
+        return _scan_kernels.wall_directions(np.ascontiguousarray(P, dtype=float), B, min_length)
     out = []
     for j, (a, b) in enumerate(bounds):
         if b - a < 15:

@@ -1,0 +1,202 @@
+"""The perception kernels (``nao_teach/perception/_*_kernels.py``) against the readable code
+they mirror, on scans of the simulator at random poses in aisl_lab and office and on hand and
+edge cases: the same results to 1e-12 (exactly where the readable code decides)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from nao_teach import kernels
+from nao_teach.naoqi.services.session import SimSession
+from nao_teach.perception import scan as scan_mod
+from nao_teach.perception.fusion import (
+    LaserSettings,
+    _perception_config_of,
+    _scan_objects,
+    _scan_of_points,
+    known_radius_measurement,
+)
+from nao_teach.robot import Robot
+from nao_teach.sim.scenario import load_scenario
+
+pytest.importorskip("numba")
+
+TOL = {"rtol": 1e-12, "atol": 1e-12}
+
+
+def _scans(name: str, n: int, seed: int) -> list[np.ndarray]:
+    """Laser points (N, 2) in R of ``n`` scans at random poses inside the scenario's walls."""
+    session = SimSession(load_scenario(name), seed=seed)
+    robot = Robot(session)
+    walls = session.backend.world.scenario.walls.reshape(-1, 2)
+    lo, hi = walls.min(axis=0) + 0.3, walls.max(axis=0) - 0.3
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n):
+        xy = rng.uniform(lo, hi)
+        session.backend.world.set_true_pose([xy[0], xy[1], rng.uniform(-math.pi, math.pi)])
+        out.append(np.array(robot.laser_scan().points, dtype=float))
+    return out
+
+
+@pytest.fixture(scope="module")
+def sim_scans() -> list[np.ndarray]:
+    return _scans("aisl_lab", 150, 1) + _scans("office", 150, 2)
+
+
+def _walls(P: np.ndarray, on: bool) -> np.ndarray:
+    scan = _scan_of_points(P)
+    bounds = scan_mod._segment_bounds(scan, scan_mod.SegmentConfig())
+    ends = scan_mod._segment_ends(scan.points, bounds) if bounds else []
+    with kernels.compiled(on):
+        return scan_mod._wall_directions(scan.points, bounds, ends)
+
+
+def _same(a: np.ndarray, b: np.ndarray) -> None:
+    assert a.shape == b.shape
+    np.testing.assert_allclose(a, b, **TOL)
+
+
+def test_wall_directions_on_simulated_scans(sim_scans) -> None:
+    n_walls = 0
+    for P in sim_scans:
+        ref = _walls(P, False)
+        _same(_walls(P, True), ref)
+        n_walls += len(ref)
+    assert n_walls > len(sim_scans)  # the scans hold walls, corners among them
+
+
+def _corner(n1: int = 30, n2: int = 30, e: float = 0.0, seed: int = 0) -> np.ndarray:
+    """Two walls meeting at a right angle at (2, 0.5), n1 then n2 points, noise e [m]."""
+    t1 = np.linspace(-1.0, 0.5, n1)[:, None] * [0.0, 1.0] + [2.0, 0.0]
+    t2 = np.linspace(2.0, 0.5, n2)[:, None] * [1.0, 0.0] + [0.0, 0.5]
+    p = np.vstack([t1, t2[1:]])
+    return p + np.random.default_rng(seed).normal(0.0, e, p.shape)
+
+
+def _wall_with_tail(
+    k: int = 3, step: float = 0.01, e: float = 0.002, off: float = 0.0
+) -> np.ndarray:
+    """A 1.5 m wall of 40 points, ``k`` points of the next wall at each end, ``off`` and then
+    each ``step`` further off it and under the corner split's 5 cm: the end trim leaves them
+    out."""
+    wall = np.linspace([2.0, -1.0], [2.0, 0.5], 40)
+    wall += np.random.default_rng(1).normal(0.0, e, wall.shape)
+    tail = np.c_[2.0 - off - step * np.arange(1, k + 1), np.full(k, 0.5)]
+    return np.vstack([tail[::-1] - [0.0, 1.5], wall, tail])
+
+
+def _stepped(n: int, k: int, d: float) -> np.ndarray:
+    """A 1 m wall of ``n`` points whose first ``k`` stand ``d`` [m] behind it (a recess)."""
+    p = np.linspace([2.0, -0.5], [2.0, 0.5], n)
+    p[:k, 0] += d
+    return p + np.random.default_rng(0).normal(0.0, 1e-4, p.shape)
+
+
+@pytest.mark.parametrize(
+    "pts",
+    [
+        _wall_with_tail(),
+        _wall_with_tail(3, 0.012)[3:],  # at one end only
+        _wall_with_tail(12, 0.002),
+        _stepped(15, 1, 0.01),  # trimmed, fewer than 15 points are left: not a wall
+        _stepped(16, 1, 0.01),  # trimmed to 15
+        _stepped(24, 7, 0.01),
+        _corner(),
+        _corner(e=0.003),
+        _corner(40, 8, e=0.002),  # a corner's few points of the next wall: trimmed
+        np.vstack([_corner(e=0.002), _corner(e=0.002)[::-1][1:] + [0.0, 2.0]]),  # a U
+        _corner(15, 2),
+        np.linspace([1.0, -1.0], [1.0, 1.0], 15),  # the fewest points of a wall
+        np.linspace([1.0, -0.39], [1.0, 0.39], 20),  # shorter than min_length
+        np.linspace([1.0, -1.0], [1.0, 1.0], 14),  # too few points
+        np.vstack([np.linspace([1.0, -1.0], [1.0, 1.0], 20)] * 2)[np.r_[0:20, 20:21]],
+    ],
+)
+def test_wall_directions_hand_cases(pts) -> None:
+    for bounds in ([(0, len(pts))], [(0, len(pts) // 2), (len(pts) // 2, len(pts))], []):
+        ends = scan_mod._segment_ends(pts, bounds) if bounds else []
+        ref = scan_mod._wall_directions(pts, bounds, ends)
+        with kernels.compiled():
+            _same(scan_mod._wall_directions(pts, bounds, ends), ref)
+
+
+@pytest.mark.parametrize("where", [0, 7, 29])
+def test_wall_directions_nan_points(where) -> None:
+    pts = _corner(e=0.002)
+    pts[where] = np.nan
+    bounds = [(0, len(pts))]
+    ends = scan_mod._segment_ends(pts, bounds)
+    ref = scan_mod._wall_directions(pts, bounds, ends)
+    with kernels.compiled():
+        got = scan_mod._wall_directions(pts, bounds, ends)
+    assert got.shape == ref.shape
+    np.testing.assert_allclose(got, ref, equal_nan=True, **TOL)
+
+
+def test_the_public_wall_directions_on_both_paths() -> None:
+    pts = _corner(e=0.002)
+    segs = [np.arange(len(pts))]
+    ref = scan_mod.wall_directions(pts, segs)
+    assert len(ref) == 2
+    with kernels.compiled():
+        _same(scan_mod.wall_directions(pts, segs), ref)
+        assert scan_mod.wall_directions(pts, []).shape == (0, 3)
+
+
+def _objects_points(P: np.ndarray) -> list[np.ndarray]:
+    """The candidate objects' points of one scan, as the mission cuts them."""
+    scan = _scan_of_points(P)
+    pcfg = _perception_config_of(LaserSettings())
+    bounds = scan_mod._segment_bounds(scan, pcfg.segment)
+    ends = scan_mod._segment_ends(scan.points, bounds)
+    return [o.points for o in _scan_objects(scan, None, pcfg, bounds, ends)[0]]
+
+
+def _krm(p, radius, cfg, on):
+    with kernels.compiled(on):
+        return known_radius_measurement(p, radius, cfg)
+
+
+def _same_measurement(p, radius, cfg=None) -> None:
+    z0, R0 = _krm(p, radius, cfg, False)
+    z1, R1 = _krm(p, radius, cfg, True)
+    assert z1.shape == (2,) and R1.shape == (2, 2)
+    np.testing.assert_allclose(z1, z0, equal_nan=True, **TOL)
+    np.testing.assert_allclose(R1, R0, equal_nan=True, **TOL)
+
+
+def test_known_radius_measurement_on_simulated_objects(sim_scans) -> None:
+    n = 0
+    for P in sim_scans[::3]:
+        for p in _objects_points(P):
+            _same_measurement(p, 0.05)
+            n += 1
+    assert n > 50
+
+
+@pytest.mark.parametrize(
+    "cfg",
+    [None, LaserSettings(shape_residual_in_r=False), LaserSettings(laser_sigma=(0.01, 0.0))],
+)
+def test_known_radius_measurement_hand_cases(cfg) -> None:
+    ang = np.linspace(-0.8, 0.8, 9)
+    arc = np.c_[2.0 - 0.05 * np.cos(ang), 0.3 + 0.05 * np.sin(ang)]
+    noisy = arc + np.random.default_rng(3).normal(0.0, 0.003, arc.shape)
+    box = np.c_[np.full(6, 1.5), np.linspace(-0.1, 0.1, 6)]
+    for p in (arc, noisy, box, arc[:1], arc[:2], arc[:3], np.array([[1.0, 0.0], [1.0, 0.0]])):
+        _same_measurement(p, 0.05, cfg)
+    _same_measurement(np.array([[0.0, 0.0], [1.0, 0.0]]), 0.05, cfg)  # a point at the origin
+    _same_measurement(np.array([[1.0, 0.0], [2.0, 0.0], [3.0, 0.0]]), 0.05, cfg)  # on one ray
+
+
+def test_known_radius_measurement_checks_on_both_paths() -> None:
+    for on in (False, True):
+        with kernels.compiled(on):
+            with pytest.raises(ValueError, match="radius must be > 0"):
+                known_radius_measurement(np.ones((3, 2)), 0.0)
+            with pytest.raises(ValueError, match=r"need \(n, 2\) points"):
+                known_radius_measurement(np.zeros((0, 2)), 0.05)
