@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import linear_sum_assignment
 
+from .. import kernels
 from ..checks import is_finite_real
 from ..estimation.ekf_slam import LandmarkMeasurement
 from ..geometry import wrap_angle, wrap_angle_scalar
@@ -554,6 +555,15 @@ def known_radius_measurement(
     # fit_circle_known_radius and known_radius_center_cov, sharing the offsets of the points
     # from the fitted centre and their ranges (the same numbers, computed once)
     XY = _known_radius_points(p, radius)
+    if kernels.enabled():  # the same arithmetic in one compiled call (_objects_kernels)
+        from . import _objects_kernels  # noqa: PLC0415 - imports numba: only when turned on
+
+        o = cfg.objects
+        s_min, s_rel = (float(v) for v in cfg.laser_sigma)
+        return _objects_kernels.known_radius_measurement(
+            np.ascontiguousarray(p), float(radius), s_min, s_rel, float(o.sigma_r_min),
+            float(o.sigma_r_rel), float(o.sigma_phi), bool(cfg.shape_residual_in_r), 8,
+        )  # fmt: skip
     cx, cy = _known_radius_center(p, XY, radius, 8)
     x, y = XY
     dx, dy = x - cx, y - cy
