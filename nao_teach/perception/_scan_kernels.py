@@ -33,9 +33,15 @@ def _median(v):  # noqa: ANN001, ANN202 - numba kernels take arrays
     for i in range(n):
         if math.isnan(v[i]):
             return math.nan
-    s = np.sort(v)
     k = n // 2
-    return s[k] if n % 2 else (s[k - 1] + s[k]) / 2
+    part = np.partition(v, k)  # part[k] is the k-th smallest, the smaller ones before it
+    if n % 2:
+        return part[k]
+    below = part[0]  # the (k − 1)-th smallest: the largest before part[k]
+    for i in range(1, k):
+        if part[i] > below:
+            below = part[i]
+    return (below + part[k]) / 2
 
 
 @njit
