@@ -157,3 +157,95 @@ def known_radius_measurement(  # noqa: ANN201, PLR0913
         R[0, 0] += 4.0 * excess2
         R[1, 1] += 4.0 * excess2 / _py_max(r, 1e-3) ** 2
     return z, R
+
+
+#: ``objects._object_from_points``' methods, by the code :func:`object_fit` returns
+METHODS = ("centroid", "circle", "known_radius")
+
+
+@njit
+def _kasa_centred(p, mx, my):  # noqa: ANN001, ANN202
+    """``objects._kasa_centred`` of ``p − (mx, my)``: ``(ok, cx, cy, ρ, rms)``, the centre
+    relative to the mean; ``ok`` False where it raises (collinear or degenerate)."""
+    n = p.shape[0]
+    sxx = sxy = syy = bx = by = sz = 0.0
+    for i in range(n):
+        x, y = p[i, 0] - mx, p[i, 1] - my
+        z = x * x + y * y
+        sxx += x * x
+        sxy += x * y
+        syy += y * y
+        bx += x * z
+        by += y * z
+        sz += z
+    det = sxx * syy - sxy * sxy
+    if not det > 1e-12 * _py_max(sxx * syy, 1e-300):
+        return False, 0.0, 0.0, 0.0, 0.0
+    bx, by = bx / 2.0, by / 2.0
+    cx, cy = (syy * bx - sxy * by) / det, (sxx * by - sxy * bx) / det
+    r2 = sz / n + (cx * cx + cy * cy)
+    if not math.isfinite(r2) or r2 <= 0:
+        return False, 0.0, 0.0, 0.0, 0.0
+    rho = math.sqrt(r2)
+    ee = 0.0
+    for i in range(n):
+        dx, dy = (p[i, 0] - mx) - cx, (p[i, 1] - my) - cy
+        e = math.sqrt(dx * dx + dy * dy) - rho
+        ee += e * e
+    return True, cx, cy, rho, math.sqrt(ee / n)
+
+
+@njit
+def object_fit(  # noqa: ANN201, PLR0913
+    p,  # noqa: ANN001
+    radius: float,
+    mx: float,
+    my: float,
+    min_points_circle: int,
+    min_radius: float,
+    max_radius: float,
+    max_fit_rms: float,
+    sr_min: float,
+    sr_rel: float,
+    sigma_phi: float,
+    want_span: bool,
+):
+    """``objects._object_from_points``' numbers for checked points ``p`` (n >= 1, 2, finite) with
+    their centroid ``(mx, my)`` [m] and a known ``radius`` (NaN: none): ``(R (2, 2), cx, cy,
+    ρ (NaN: none), method code (:data:`METHODS`), least and largest bearing of the points
+    [rad] (when ``want_span``, else 0))``."""
+    n = p.shape[0]
+    cx, cy, rho, method = mx, my, math.nan, 0
+    if not math.isnan(radius):
+        cx, cy = _known_radius_center(p, radius, 8)
+        rho, method = radius, 2
+    elif n >= min_points_circle:
+        ok, kx, ky, r, rms = _kasa_centred(p, mx, my)
+        kx, ky = kx + mx, ky + my
+        if (
+            ok
+            and min_radius <= r <= max_radius
+            and rms <= max_fit_rms
+            and math.hypot(kx, ky) > math.hypot(mx, my)
+        ):
+            cx, cy, rho, method = kx, ky, r, 1
+    R = np.empty((2, 2))
+    if n >= 2:  # the spread of the points over n: (qᵀq / (n − 1)) / n
+        sxx = sxy = syy = 0.0
+        for i in range(n):
+            x, y = p[i, 0] - mx, p[i, 1] - my
+            sxx += x * x
+            sxy += x * y
+            syy += y * y
+        m = n - 1
+        sxx, sxy, syy = sxx / m / n, sxy / m / n, syy / m / n
+        _range_bearing_cov(cx, cy, sxx, sxy, sxy, syy, sr_min, sr_rel, sigma_phi, R)
+    else:
+        _range_bearing_cov(cx, cy, 0.0, 0.0, 0.0, 0.0, sr_min, sr_rel, sigma_phi, R)
+    lo = hi = 0.0
+    if want_span:  # the least and largest arctan2 of the (finite) points
+        lo, hi = math.inf, -math.inf
+        for i in range(n):
+            a = math.atan2(p[i, 1], p[i, 0])
+            lo, hi = min(lo, a), max(hi, a)
+    return R, cx, cy, rho, method, lo, hi

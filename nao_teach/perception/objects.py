@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .. import kernels
 from .scan import URG_STEP
 
 __all__ = [
@@ -363,6 +364,8 @@ def _object_from_points(
     ``centroid``: ``p.sum(axis=0) / n`` when the caller has it; ``span``: the least and the
     largest of ``arctan2(p[:, 1], p[:, 0])`` when the caller has them (a scan's own angles).
     """
+    if kernels.enabled():
+        return _object_from_points_compiled(p, radius, cfg, centroid, span)
     n = p.shape[0]
     if centroid is None:
         centroid = p.sum(axis=0) / n  # .mean's value without its call overhead
@@ -395,6 +398,21 @@ def _object_from_points(
     if span is None:
         ang = np.arctan2(p[:, 1], p[:, 0])
         span = (ang.min(), ang.max())
+    return _laser_object(p, cx, cy, cov, rho, method, span, cfg)
+
+
+def _laser_object(
+    p: Array,
+    cx: float,
+    cy: float,
+    cov: Array,
+    rho: float | None,
+    method: str,
+    span: tuple[float, float],
+    cfg: ObjectConfig,
+) -> LaserObject:
+    """The :class:`LaserObject` of points ``p`` with centre ``(cx, cy)``, ``[range, bearing]``
+    covariance ``cov`` and the least and largest bearing of the points ``span``."""
     return LaserObject(
         center=np.array([cx, cy]),
         range=math.hypot(cx, cy),
@@ -402,10 +420,35 @@ def _object_from_points(
         cov=cov,
         radius=rho,
         width=float(span[1] - span[0] + cfg.sigma_phi),
-        n_points=n,
+        n_points=p.shape[0],
         method=method,
         points=p,
     )
+
+
+def _object_from_points_compiled(
+    p: Array,
+    radius: float | None,
+    cfg: ObjectConfig,
+    centroid: Array | None,
+    span: tuple[float, float] | None,
+) -> LaserObject:
+    """:func:`_object_from_points` by its compiled kernel (``_objects_kernels.object_fit``)."""
+    from . import _objects_kernels  # noqa: PLC0415 - imports numba: only when turned on
+
+    if radius is not None:
+        _known_radius_points(p, radius)  # its checks
+    if centroid is None:
+        centroid = p.sum(axis=0) / p.shape[0]
+    mx, my = centroid.tolist()
+    R, cx, cy, rho, code, lo, hi = _objects_kernels.object_fit(
+        np.ascontiguousarray(p), math.nan if radius is None else float(radius), mx, my,
+        int(cfg.min_points_circle), float(cfg.min_radius), float(cfg.max_radius),
+        float(cfg.max_fit_rms), float(cfg.sigma_r_min), float(cfg.sigma_r_rel),
+        float(cfg.sigma_phi), span is None,
+    )  # fmt: skip
+    rho = None if code == 0 else rho
+    return _laser_object(p, cx, cy, R, rho, _objects_kernels.METHODS[code], span or (lo, hi), cfg)
 
 
 def objects_from_clusters(

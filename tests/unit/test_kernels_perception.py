@@ -19,6 +19,7 @@ from nao_teach.perception.fusion import (
     _scan_of_points,
     known_radius_measurement,
 )
+from nao_teach.perception.objects import ObjectConfig, _object_from_points
 from nao_teach.robot import Robot
 from nao_teach.sim.scenario import load_scenario
 
@@ -200,3 +201,45 @@ def test_known_radius_measurement_checks_on_both_paths() -> None:
                 known_radius_measurement(np.ones((3, 2)), 0.0)
             with pytest.raises(ValueError, match=r"need \(n, 2\) points"):
                 known_radius_measurement(np.zeros((0, 2)), 0.05)
+
+
+def _same_object(p, radius=None, cfg=None, centroid=None, span=None) -> None:
+    cfg = cfg or ObjectConfig()
+    objs = []
+    for on in (False, True):
+        with kernels.compiled(on):
+            objs.append(_object_from_points(p, radius, cfg, centroid, span))
+    a, b = objs
+    assert (a.method, a.n_points, a.radius is None) == (b.method, b.n_points, b.radius is None)
+    assert b.points is p
+    for f in ("center", "range", "bearing", "cov", "width") + (
+        () if a.radius is None else ("radius",)
+    ):
+        np.testing.assert_allclose(getattr(b, f), getattr(a, f), **TOL)
+
+
+def test_objects_on_simulated_scans(sim_scans) -> None:
+    methods = set()
+    for P in sim_scans[::3]:
+        for p in _objects_points(P):
+            _same_object(p)
+            _same_object(p, centroid=p.sum(axis=0) / len(p), span=(-0.5, 0.25))
+            _same_object(p, radius=0.05)
+            with kernels.compiled(False):
+                methods.add(_object_from_points(p, None, ObjectConfig()).method)
+    assert methods == {"circle", "centroid"}
+
+
+def test_objects_hand_cases() -> None:
+    ang = np.linspace(-0.8, 0.8, 9)
+    arc = np.c_[2.0 - 0.05 * np.cos(ang), 0.3 + 0.05 * np.sin(ang)]
+    line = np.c_[np.full(8, 1.5), np.linspace(-0.1, 0.1, 8)]  # collinear: no Kåsa circle
+    far = np.c_[2.0 + 0.5 * np.cos(ang), 0.5 * np.sin(ang)]  # a circle too large: centroid
+    inside = np.c_[2.0 + 0.05 * np.cos(ang), 0.05 * np.sin(ang)]  # centre before the arc
+    for p in (arc, line, far, inside, arc[:1], arc[:2], arc[:5], arc[:6]):
+        _same_object(p)
+        _same_object(p, radius=0.05)
+        _same_object(p, cfg=ObjectConfig(min_points_circle=3, max_fit_rms=1.0, max_radius=1.0))
+    for on in (False, True):
+        with kernels.compiled(on), pytest.raises(ValueError, match="radius must be > 0"):
+            _object_from_points(arc, -1.0, ObjectConfig())
