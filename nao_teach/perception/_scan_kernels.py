@@ -192,3 +192,52 @@ def wall_directions(P, bounds, min_length):  # noqa: ANN001, ANN201
             if not piece < min_length and _straight_wall(P, pa, pb, piece, c, dist, out, k):
                 k += 1
     return out[:k].copy()
+
+
+@njit
+def breakpoints(P, ranges, angles, incidence_deg, sigma_r, max_gap_steps, urg_step):  # noqa: ANN001, ANN201, PLR0913
+    """``scan.breakpoints``: (max(N − 1, 0),) bool, True where beams i and i + 1 belong to
+    different objects (points ``P`` (N, 2) [m], their ``ranges`` and ``angles`` (N,), sorted
+    by angle, and the :class:`~nao_teach.perception.scan.SegmentConfig` as floats)."""
+    n = P.shape[0]
+    if n < 2:
+        return np.zeros(0, np.bool_)
+    dphi = np.empty(n - 1)
+    least = math.inf
+    for i in range(n - 1):
+        dphi[i] = angles[i + 1] - angles[i]
+        if dphi[i] < least:  # (with a NaN Δφ, the median's test below is taken either way)
+            least = dphi[i]
+    # the step of the gap test: the least Δφ when no Δφ exceeds max_gap_steps × it (then
+    # none exceeds it × the median either), else the median Δφ (URG_STEP if not positive)
+    step = least
+    if not (n > 2 and least > 0.0 and np.all(dphi <= max_gap_steps * least)):
+        step = _median(dphi) if n > 2 else dphi[0]
+        step = step if step > 0 else urg_step
+    lam = math.radians(incidence_deg)
+    floor = 3.0 * sigma_r
+    out = np.empty(n - 1, np.bool_)
+    for i in range(n - 1):
+        gap = math.hypot(P[i + 1, 0] - P[i, 0], P[i + 1, 1] - P[i, 1])
+        d = dphi[i] if not dphi[i] > 0.5 * lam else 0.5 * lam  # np.minimum: NaN stays
+        d_max = ranges[i] * math.sin(d) / math.sin(lam - d) + floor
+        out[i] = dphi[i] > max_gap_steps * step or gap > d_max
+    return out
+
+
+@njit
+def segment_bounds(P, ranges, angles, incidence_deg, sigma_r, max_gap_steps, urg_step, min_points):  # noqa: ANN001, ANN201, PLR0913
+    """``scan._segment_bounds``: (S, 2) int64 ``[start, stop)`` of the segments between
+    :func:`breakpoints` with at least ``min_points`` points."""
+    n = P.shape[0]
+    cut = breakpoints(P, ranges, angles, incidence_deg, sigma_r, max_gap_steps, urg_step)
+    out = np.empty((n, 2), np.int64)
+    k = 0
+    a = 0
+    for i in range(n):
+        if i == n - 1 or cut[i]:
+            if i + 1 - a >= min_points:
+                out[k, 0], out[k, 1] = a, i + 1
+                k += 1
+            a = i + 1
+    return out[:k].copy()

@@ -244,6 +244,10 @@ def breakpoints(scan: Scan, cfg: SegmentConfig | None = None) -> NDArray[np.bool
     without return lie between them (angle gap > ``max_gap_steps`` nominal steps).
     """
     cfg = cfg or SegmentConfig()
+    if kernels.enabled():  # the same numbers in one compiled call (_scan_kernels)
+        from . import _scan_kernels  # noqa: PLC0415 - imports numba: only when turned on
+
+        return _scan_kernels.breakpoints(*_kernel_args(scan, cfg))
     n = len(scan)
     if n < 2:
         return np.zeros(0, dtype=bool)
@@ -272,6 +276,15 @@ def breakpoints(scan: Scan, cfg: SegmentConfig | None = None) -> NDArray[np.bool
     return (gap > breakpoint_threshold(scan.ranges[:-1], dphi, cfg)) | out
 
 
+def _kernel_args(scan: Scan, cfg: SegmentConfig) -> tuple:
+    """A scan and its settings as :mod:`._scan_kernels`' breakpoint kernels take them."""
+    P, r, a = (
+        np.ascontiguousarray(v, dtype=float) for v in (scan.points, scan.ranges, scan.angles)
+    )
+    c = (cfg.incidence_deg, cfg.sigma_r, cfg.max_gap_steps)
+    return (P.reshape(-1, 2), r, a, *(float(v) for v in c), URG_STEP)
+
+
 def segment(scan: Scan, cfg: SegmentConfig | None = None) -> list[NDArray[np.int64]]:
     """Cut a scan into candidate objects at breakpoints.
 
@@ -286,6 +299,11 @@ def segment(scan: Scan, cfg: SegmentConfig | None = None) -> list[NDArray[np.int
 
 def _segment_bounds(scan: Scan, cfg: SegmentConfig) -> list[tuple[int, int]]:
     """:func:`segment` as ``(start, stop)`` index bounds: segment i is ``scan[start:stop]``."""
+    if kernels.enabled():  # the same numbers in one compiled call (_scan_kernels)
+        from . import _scan_kernels  # noqa: PLC0415 - imports numba: only when turned on
+
+        args = (*_kernel_args(scan, cfg), int(cfg.min_points))
+        return [(a, b) for a, b in _scan_kernels.segment_bounds(*args).tolist()]
     n = len(scan)
     if n == 0:
         return []

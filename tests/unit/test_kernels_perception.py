@@ -243,3 +243,64 @@ def test_objects_hand_cases() -> None:
     for on in (False, True):
         with kernels.compiled(on), pytest.raises(ValueError, match="radius must be > 0"):
             _object_from_points(arc, -1.0, ObjectConfig())
+
+
+def _same_segments(scan, cfg=None) -> None:
+    cfg = cfg or scan_mod.SegmentConfig()
+    res = []
+    for on in (False, True):
+        with kernels.compiled(on):
+            res.append((scan_mod.breakpoints(scan, cfg), scan_mod._segment_bounds(scan, cfg)))
+    (m0, b0), (m1, b1) = res
+    assert m1.dtype == m0.dtype and m1.shape == m0.shape
+    np.testing.assert_array_equal(m1, m0)
+    assert b1 == b0
+
+
+def test_segments_on_simulated_scans(sim_scans) -> None:
+    n_cut = 0
+    for P in sim_scans:
+        scan = _scan_of_points(P)
+        _same_segments(scan)
+        _same_segments(scan, scan_mod.SegmentConfig(incidence_deg=20.0, min_points=1))
+        with kernels.compiled(False):
+            n_cut += int(scan_mod.breakpoints(scan).sum())
+    assert n_cut > len(sim_scans)
+
+
+def _polar(r, a) -> scan_mod.Scan:
+    r, a = np.asarray(r, dtype=float), np.asarray(a, dtype=float)
+    return scan_mod.Scan(np.c_[r * np.cos(a), r * np.sin(a)], r, a)
+
+
+def test_segments_hand_cases() -> None:
+    step = scan_mod.URG_STEP
+    a = np.arange(20) * step
+    r = np.full(20, 1.0)
+    r_jump = r.copy()
+    r_jump[10:] = 1.3  # a range jump
+    a_gap = a.copy()
+    a_gap[12:] += 5 * step  # beams without return
+    a_back = a.copy()
+    a_back[[5, 6]] = a_back[[6, 5]]  # out of order: a negative Δφ
+    r_nan = r_jump.copy()
+    r_nan[4] = np.nan
+    a_nan = a.copy()
+    a_nan[7] = np.nan
+    for rr, aa in [
+        ([], []),
+        ([1.0], [0.0]),
+        ([1.0, 1.0], [0.0, step]),
+        ([1.0, 1.5], [0.0, step]),
+        ([1.0, 1.0, 1.0], [0.0, 0.0, 0.0]),  # Δφ = 0: the nominal step
+        ([1.0] * 5, [0.0, 0.0, 0.0, 0.0, 3 * step]),  # a median Δφ of 0: the nominal step
+        ([1.0, 1.0, 2.2, 2.2], np.radians([0.0, 6.0, 12.0, 18.0])),  # Δφ capped at λ / 2
+        (r, a),
+        (r_jump, a),
+        (r, a_gap),
+        (r_jump, a_back),
+        (r_nan, a),
+        (r, a_nan),
+    ]:
+        _same_segments(_polar(rr, aa))
+        _same_segments(_polar(rr, aa), scan_mod.SegmentConfig(min_points=1))
