@@ -422,6 +422,10 @@ def _segments_are_the_clusters(
     The margin is far above the rounding of a float32 distance kernel (~1e-5 m² at 4 m), so
     the kernel cannot see a tie that this test missed.
     """
+    if kernels.enabled():  # the same test in one compiled call (_fusion_kernels)
+        from . import _fusion_kernels  # noqa: PLC0415 - imports numba: only when turned on
+
+        return _fusion_kernels.segments_are_the_clusters(pts, means, seg_of, float(margin))
     if means.shape[0] == 1:
         return True
     d = np.square(pts[:, None, :] - means[None])
@@ -596,8 +600,15 @@ def _chord(pts: Array) -> float:
 
 def _scan_of_points(P: Array) -> Scan:
     """Points in R (N, 2), in any order → a :class:`Scan` sorted by bearing."""
-    ranges = np.hypot(P[:, 0], P[:, 1])
-    angles = np.arctan2(P[:, 1], P[:, 0])
+    if kernels.enabled():  # the ranges, bearings and order test in one compiled call
+        from . import _fusion_kernels  # noqa: PLC0415 - imports numba: only when turned on
+
+        ranges, angles, in_order = _fusion_kernels.polar_of_points(np.ascontiguousarray(P))
+        if in_order:
+            return Scan(P, ranges, angles)
+    else:
+        ranges = np.hypot(P[:, 0], P[:, 1])
+        angles = np.arctan2(P[:, 1], P[:, 0])
     if P.shape[0] < 2 or (angles[1:] - angles[:-1]).min() >= 0.0:
         return Scan(P, ranges, angles)  # a laser's points come in order: the sort is the same
     order = np.argsort(angles, kind="stable")

@@ -17,6 +17,7 @@ from nao_teach.perception.fusion import (
     _perception_config_of,
     _scan_objects,
     _scan_of_points,
+    _segments_are_the_clusters,
     known_radius_measurement,
 )
 from nao_teach.perception.objects import ObjectConfig, _object_from_points
@@ -304,3 +305,59 @@ def test_segments_hand_cases() -> None:
     ]:
         _same_segments(_polar(rr, aa))
         _same_segments(_polar(rr, aa), scan_mod.SegmentConfig(min_points=1))
+
+
+def _same_scan(P) -> None:
+    scans = []
+    for on in (False, True):
+        with kernels.compiled(on):
+            scans.append(_scan_of_points(P))
+    a, b = scans
+    for f in ("points", "ranges", "angles"):
+        assert getattr(b, f).shape == getattr(a, f).shape
+        np.testing.assert_allclose(getattr(b, f), getattr(a, f), equal_nan=True, **TOL)
+
+
+def test_scan_of_points(sim_scans) -> None:
+    for P in sim_scans[::10]:
+        _same_scan(P)
+        _same_scan(P[::-1])  # out of order: sorted
+    P = sim_scans[0].copy()
+    P[5] = np.nan
+    for Q in (P, np.zeros((0, 2)), np.array([[1.0, 0.5]]), np.array([[1.0, 0.5], [1.0, -0.5]])):
+        _same_scan(Q)
+
+
+def _clusters_test(pts, means, seg_of, on) -> bool:
+    with kernels.compiled(on):
+        return _segments_are_the_clusters(pts, means, seg_of)
+
+
+def test_segments_are_the_clusters(sim_scans) -> None:
+    answers = []
+    for P in sim_scans:
+        scan = _scan_of_points(P)
+        bounds = scan_mod._segment_bounds(scan, scan_mod.SegmentConfig())
+        ext = (
+            scan_mod._extents(
+                scan_mod._segment_ends(scan.points, bounds), [b - a for a, b in bounds]
+            )
+            if bounds
+            else []
+        )
+        bounds = [ab for ab, e in zip(bounds, ext, strict=True) if e <= 0.6]  # no walls
+        if not bounds:
+            continue
+        pts = np.concatenate([scan.points[a:b] for a, b in bounds])
+        means = np.array([scan.points[a:b].sum(axis=0) / (b - a) for a, b in bounds])
+        seg_of = np.repeat(np.arange(len(bounds)), [b - a for a, b in bounds])
+        for m in (means, means[::-1].copy()):  # the right means, and the wrong ones
+            ref = _clusters_test(pts, m, seg_of, False)
+            assert _clusters_test(pts, m, seg_of, True) is ref
+            answers.append(ref)
+    assert True in answers and False in answers
+    pts = np.array([[0.0, 0.0], [1.0, 0.0]])
+    for gap in (0.0, 0.5e-4, 2e-4):  # a point just nearer another mean, on the margin, beyond
+        means = np.array([[0.5 - gap, 0.0], [0.5 + gap, 0.0]])
+        seg_of = np.array([0, 1])
+        assert _clusters_test(pts, means, seg_of, True) is _clusters_test(pts, means, seg_of, False)
