@@ -216,12 +216,19 @@ def breakpoints(P, ranges, angles, incidence_deg, sigma_r, max_gap_steps, urg_st
         step = step if step > 0 else urg_step
     lam = math.radians(incidence_deg)
     floor = 3.0 * sigma_r
+    # every Δφ >= 0: D_max >= 3σ_r, so only the pairs further apart than that can break
+    # (found by the squared gap, with scan.breakpoints' margin)
+    near2 = (0.999 * floor) ** 2 if least >= 0.0 else -1.0
     out = np.empty(n - 1, np.bool_)
     for i in range(n - 1):
-        gap = math.hypot(P[i + 1, 0] - P[i, 0], P[i + 1, 1] - P[i, 1])
+        out[i] = dphi[i] > max_gap_steps * step
+        gx, gy = P[i + 1, 0] - P[i, 0], P[i + 1, 1] - P[i, 1]
+        if out[i] or not gx * gx + gy * gy > near2:
+            continue
+        gap = math.hypot(gx, gy)
         d = dphi[i] if not dphi[i] > 0.5 * lam else 0.5 * lam  # np.minimum: NaN stays
         d_max = ranges[i] * math.sin(d) / math.sin(lam - d) + floor
-        out[i] = dphi[i] > max_gap_steps * step or gap > d_max
+        out[i] = gap > d_max
     return out
 
 
