@@ -53,3 +53,21 @@ def polar_of_points(P):  # noqa: ANN001, ANN201
         if i and not angles[i] - angles[i - 1] >= 0.0:
             in_order = False
     return ranges, angles, in_order
+
+
+@njit
+def segment_means(pts, lengths):  # noqa: ANN001, ANN201
+    """The means (k, 2) [m] of the consecutive runs of ``lengths`` (k,) points of ``pts``
+    (N, 2): ``fusion._scan_objects``' ``g.sum(axis=0) / len(g)`` of each, the rows added one
+    after the other as numpy does."""
+    out = np.empty((lengths.shape[0], 2))
+    a = 0
+    for j in range(lengths.shape[0]):
+        sx = 0.0
+        sy = 0.0
+        for i in range(a, a + lengths[j]):
+            sx += pts[i, 0]
+            sy += pts[i, 1]
+        out[j, 0], out[j, 1] = sx / lengths[j], sy / lengths[j]
+        a += lengths[j]
+    return out

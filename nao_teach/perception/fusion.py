@@ -380,8 +380,14 @@ def _scan_objects(
     if k == len(segs):
         # The segments are the clusters' starting means: k-means (eqs. 7–8) only polishes them.
         # sum / n: what .mean gives, bit for bit, without its per-call overhead (hot path)
-        means = [g.sum(axis=0) / len(g) for g in parts]
-        init = np.array(means)
+        if kernels.enabled():  # the same sums in one compiled call (_fusion_kernels)
+            from . import _fusion_kernels  # noqa: PLC0415 - imports numba: only when turned on
+
+            init = _fusion_kernels.segment_means(pts, np.array(lengths, dtype=np.int64))
+            means = list(init)
+        else:
+            means = [g.sum(axis=0) / len(g) for g in parts]
+            init = np.array(means)
         seg_of = np.repeat(np.arange(k), lengths)
         if _segments_are_the_clusters(pts, init, seg_of):
             labels = seg_of  # what k-means converges to from there, at its first assignment

@@ -361,3 +361,34 @@ def test_segments_are_the_clusters(sim_scans) -> None:
         means = np.array([[0.5 - gap, 0.0], [0.5 + gap, 0.0]])
         seg_of = np.array([0, 1])
         assert _clusters_test(pts, means, seg_of, True) is _clusters_test(pts, means, seg_of, False)
+
+
+def test_segment_means_are_numpy_s_sums(sim_scans) -> None:
+    from nao_teach.perception import _fusion_kernels
+
+    for P in sim_scans[::5]:
+        lengths = [
+            b - a for a, b in scan_mod._segment_bounds(_scan_of_points(P), scan_mod.SegmentConfig())
+        ]
+        stops = np.cumsum(lengths)
+        ref = [P[b - n : b].sum(axis=0) / n for n, b in zip(lengths, stops, strict=True)]
+        got = _fusion_kernels.segment_means(P, np.array(lengths, dtype=np.int64))
+        np.testing.assert_array_equal(got, np.array(ref).reshape(-1, 2))  # the same sums: exact
+
+
+def test_scan_objects_on_both_paths(sim_scans) -> None:
+    pcfg = _perception_config_of(LaserSettings())
+    for P in sim_scans[::4]:
+        scan = _scan_of_points(P)
+        bounds = scan_mod._segment_bounds(scan, pcfg.segment)
+        ends = scan_mod._segment_ends(scan.points, bounds)
+        res = []
+        for on in (False, True):
+            with kernels.compiled(on):
+                res.append(_scan_objects(scan, [0.1, 0.5], pcfg, bounds, ends, True, (-2.0, 2.0)))
+        (o0, s0), (o1, s1) = res
+        assert len(o0) == len(o1) and s0 == s1
+        for a, b in zip(o0, o1, strict=True):
+            assert a.method == b.method and a.n_points == b.n_points
+            np.testing.assert_allclose(b.center, a.center, **TOL)
+            np.testing.assert_allclose(b.cov, a.cov, **TOL)
