@@ -107,6 +107,10 @@ def _stepped(n: int, k: int, d: float) -> np.ndarray:
         _stepped(15, 1, 0.01),  # trimmed, fewer than 15 points are left: not a wall
         _stepped(16, 1, 0.01),  # trimmed to 15
         _stepped(24, 7, 0.01),
+        np.r_[
+            np.linspace([2.0, -1.0], [2.065, 0.0], 30),
+            np.linspace([2.065, 0.0], [2.0, 1.0], 30)[1:],
+        ],  # a bend 6.5 cm off its chord: cut
         _corner(),
         _corner(e=0.003),
         _corner(40, 8, e=0.002),  # a corner's few points of the next wall: trimmed
