@@ -396,3 +396,32 @@ def test_scan_objects_on_both_paths(sim_scans) -> None:
             assert a.method == b.method and a.n_points == b.n_points
             np.testing.assert_allclose(b.center, a.center, **TOL)
             np.testing.assert_allclose(b.cov, a.cov, **TOL)
+
+
+def test_perceive_points_on_both_paths() -> None:
+    """The whole perception step of the mission (mission.steps.perceive) at random poses."""
+    from nao_teach.mission.steps import perceive
+
+    session = SimSession(load_scenario("office"), seed=4)
+    robot = Robot(session)
+    walls = session.backend.world.scenario.walls.reshape(-1, 2)
+    rng = np.random.default_rng(4)
+    n_marks = 0
+    for _ in range(40):
+        xy = rng.uniform(walls.min(axis=0) + 0.3, walls.max(axis=0) - 0.3)
+        session.backend.world.set_true_pose([xy[0], xy[1], rng.uniform(-math.pi, math.pi)])
+        points, marks = robot.laser_scan().points, robot.landmarks()
+        out = []
+        for on in (False, True):
+            with kernels.compiled(on):
+                out.append(perceive(points, marks, robot.mark_size))
+        a, b = out
+        _same(b.walls, a.walls)
+        _same(b.obstacles, a.obstacles)
+        _same(b.obstacle_radii, a.obstacle_radii)
+        assert [m.id for m in b.landmarks] == [m.id for m in a.landmarks]
+        for ma, mb in zip(a.landmarks, b.landmarks, strict=True):
+            np.testing.assert_allclose(mb.z, ma.z, **TOL)
+            np.testing.assert_allclose(mb.R, ma.R, **TOL)
+        n_marks += sum(m.id is not None for m in a.landmarks)
+    assert n_marks > 5  # labelled landmarks were measured (the known-radius fits ran)
