@@ -27,21 +27,48 @@ def _py_max(a: float, b: float) -> float:
 
 
 @njit
-def _median(v):  # noqa: ANN001, ANN202 - numba kernels take arrays
+def _select(w, k):  # noqa: ANN001, ANN202
+    """The k-th smallest of ``w`` (1-D, no NaN), by Hoare's selection in place: afterwards
+    ``w[:k]`` holds the k smallest (np.partition's numbers, without its compile time)."""
+    lo, hi = 0, w.shape[0] - 1
+    while lo < hi:
+        pivot = w[(lo + hi) // 2]
+        i, j = lo, hi
+        while i <= j:
+            while w[i] < pivot:
+                i += 1
+            while w[j] > pivot:
+                j -= 1
+            if i <= j:
+                w[i], w[j] = w[j], w[i]
+                i += 1
+                j -= 1
+        if k <= j:
+            hi = j
+        elif k >= i:
+            lo = i
+        else:
+            break  # w[j + 1:i] all equal the pivot, k among them
+    return w[k]
+
+
+@njit
+def _median(v):  # noqa: ANN001, ANN202
     """``scan._median`` (``np.median``) of a 1-D array (n >= 1): NaN if any NaN."""
     n = v.shape[0]
     for i in range(n):
         if math.isnan(v[i]):
             return math.nan
     k = n // 2
-    part = np.partition(v, k)  # part[k] is the k-th smallest, the smaller ones before it
+    w = v.copy()
+    mid = _select(w, k)
     if n % 2:
-        return part[k]
-    below = part[0]  # the (k − 1)-th smallest: the largest before part[k]
+        return mid
+    below = w[0]  # the (k − 1)-th smallest: the largest of the k smallest
     for i in range(1, k):
-        if part[i] > below:
-            below = part[i]
-    return (below + part[k]) / 2
+        if w[i] > below:
+            below = w[i]
+    return (below + mid) / 2
 
 
 @njit

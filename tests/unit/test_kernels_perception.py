@@ -425,3 +425,16 @@ def test_perceive_points_on_both_paths() -> None:
             np.testing.assert_allclose(mb.R, ma.R, **TOL)
         n_marks += sum(m.id is not None for m in a.landmarks)
     assert n_marks > 5  # labelled landmarks were measured (the known-radius fits ran)
+
+
+def test_the_kernels_median_is_numpy_s() -> None:
+    from nao_teach.perception import _scan_kernels
+
+    rng = np.random.default_rng(0)
+    for trial in range(3000):
+        n = int(rng.integers(1, 80))
+        v = rng.integers(0, 5, n).astype(float) if trial % 2 else rng.random(n)  # ties, or none
+        w = v.copy()
+        assert _scan_kernels._median(v) == np.median(v)
+        np.testing.assert_array_equal(v, w)  # the input is left as it was
+    assert math.isnan(_scan_kernels._median(np.array([1.0, np.nan, 2.0])))
