@@ -281,8 +281,12 @@ def _kernel_args(scan: Scan, cfg: SegmentConfig) -> tuple:
     P, r, a = (
         np.ascontiguousarray(v, dtype=float) for v in (scan.points, scan.ranges, scan.angles)
     )
+    if not (P.shape == (len(r), 2) and r.shape == a.shape == (len(r),)):  # the kernels index
+        raise ValueError(
+            f"Scan: points {P.shape}, ranges {r.shape}, angles {a.shape}: need (N, 2), (N,), (N,)"
+        )
     c = (cfg.incidence_deg, cfg.sigma_r, cfg.max_gap_steps)
-    return (P.reshape(-1, 2), r, a, *(float(v) for v in c), URG_STEP)
+    return (P, r, a, *(float(v) for v in c), URG_STEP)
 
 
 def segment(scan: Scan, cfg: SegmentConfig | None = None) -> list[NDArray[np.int64]]:
@@ -415,7 +419,7 @@ def _wall_directions(
 ) -> Array:
     """:func:`wall_directions` of the segments ``P[a:b]`` of ``bounds``, their
     :func:`_segment_ends` given."""
-    if kernels.enabled():  # the same arithmetic in one compiled call (_scan_kernels)
+    if kernels.enabled() and P.ndim == 2 and P.shape[1] == 2:  # one compiled call
         from . import _scan_kernels  # noqa: PLC0415 - imports numba: only when turned on
 
         B = np.array(bounds, dtype=np.int64).reshape(-1, 2)

@@ -438,3 +438,13 @@ def test_the_kernels_median_is_numpy_s() -> None:
         assert _scan_kernels._median(v) == np.median(v)
         np.testing.assert_array_equal(v, w)  # the input is left as it was
     assert math.isnan(_scan_kernels._median(np.array([1.0, np.nan, 2.0])))
+
+
+def test_a_scan_of_mismatched_arrays_is_refused_not_read_past() -> None:
+    bad = scan_mod.Scan(np.zeros((5, 2)), np.ones(3), np.arange(5.0))
+    with kernels.compiled(), pytest.raises(ValueError, match=r"ranges \(3,\)"):
+        scan_mod.breakpoints(bad)
+    pts3 = np.c_[_corner(), np.zeros(len(_corner()))]  # (N, 3): the readable code's error
+    for on in (False, True):
+        with kernels.compiled(on), pytest.raises(ValueError):
+            scan_mod.wall_directions(pts3, [np.arange(len(pts3))])
