@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import linear_sum_assignment
 
+from .. import kernels
 from ..checks import is_finite_real
 from ..estimation.ekf_slam import LandmarkMeasurement
 from ..geometry import wrap_angle, wrap_angle_scalar
@@ -379,8 +380,14 @@ def _scan_objects(
     if k == len(segs):
         # The segments are the clusters' starting means: k-means (eqs. 7–8) only polishes them.
         # sum / n: what .mean gives, bit for bit, without its per-call overhead (hot path)
-        means = [g.sum(axis=0) / len(g) for g in parts]
-        init = np.array(means)
+        if kernels.enabled():  # the same sums in one compiled call (_fusion_kernels)
+            from . import _fusion_kernels  # noqa: PLC0415 - imports numba: only when turned on
+
+            init = _fusion_kernels.segment_means(pts, np.array(lengths, dtype=np.int64))
+            means = list(init)
+        else:
+            means = [g.sum(axis=0) / len(g) for g in parts]
+            init = np.array(means)
         seg_of = np.repeat(np.arange(k), lengths)
         if _segments_are_the_clusters(pts, init, seg_of):
             labels = seg_of  # what k-means converges to from there, at its first assignment
@@ -421,6 +428,10 @@ def _segments_are_the_clusters(
     The margin is far above the rounding of a float32 distance kernel (~1e-5 m² at 4 m), so
     the kernel cannot see a tie that this test missed.
     """
+    if kernels.enabled():  # the same test in one compiled call (_fusion_kernels)
+        from . import _fusion_kernels  # noqa: PLC0415 - imports numba: only when turned on
+
+        return _fusion_kernels.segments_are_the_clusters(pts, means, seg_of, float(margin))
     if means.shape[0] == 1:
         return True
     d = np.square(pts[:, None, :] - means[None])
@@ -554,6 +565,15 @@ def known_radius_measurement(
     # fit_circle_known_radius and known_radius_center_cov, sharing the offsets of the points
     # from the fitted centre and their ranges (the same numbers, computed once)
     XY = _known_radius_points(p, radius)
+    if kernels.enabled():  # the same arithmetic in one compiled call (_objects_kernels)
+        from . import _objects_kernels  # noqa: PLC0415 - imports numba: only when turned on
+
+        o = cfg.objects
+        s_min, s_rel = (float(v) for v in cfg.laser_sigma)
+        return _objects_kernels.known_radius_measurement(
+            np.ascontiguousarray(p), float(radius), s_min, s_rel, float(o.sigma_r_min),
+            float(o.sigma_r_rel), float(o.sigma_phi), bool(cfg.shape_residual_in_r), 8,
+        )  # fmt: skip
     cx, cy = _known_radius_center(p, XY, radius, 8)
     x, y = XY
     dx, dy = x - cx, y - cy
@@ -586,8 +606,15 @@ def _chord(pts: Array) -> float:
 
 def _scan_of_points(P: Array) -> Scan:
     """Points in R (N, 2), in any order → a :class:`Scan` sorted by bearing."""
-    ranges = np.hypot(P[:, 0], P[:, 1])
-    angles = np.arctan2(P[:, 1], P[:, 0])
+    if kernels.enabled():  # the ranges, bearings and order test in one compiled call
+        from . import _fusion_kernels  # noqa: PLC0415 - imports numba: only when turned on
+
+        ranges, angles, in_order = _fusion_kernels.polar_of_points(np.ascontiguousarray(P))
+        if in_order:
+            return Scan(P, ranges, angles)
+    else:
+        ranges = np.hypot(P[:, 0], P[:, 1])
+        angles = np.arctan2(P[:, 1], P[:, 0])
     if P.shape[0] < 2 or (angles[1:] - angles[:-1]).min() >= 0.0:
         return Scan(P, ranges, angles)  # a laser's points come in order: the sort is the same
     order = np.argsort(angles, kind="stable")

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .. import kernels
+
 __all__ = [
     "split_at_corners",
     "wall_directions",
@@ -242,6 +244,10 @@ def breakpoints(scan: Scan, cfg: SegmentConfig | None = None) -> NDArray[np.bool
     without return lie between them (angle gap > ``max_gap_steps`` nominal steps).
     """
     cfg = cfg or SegmentConfig()
+    if kernels.enabled():  # the same numbers in one compiled call (_scan_kernels)
+        from . import _scan_kernels  # noqa: PLC0415 - imports numba: only when turned on
+
+        return _scan_kernels.breakpoints(*_kernel_args(scan, cfg))
     n = len(scan)
     if n < 2:
         return np.zeros(0, dtype=bool)
@@ -270,6 +276,19 @@ def breakpoints(scan: Scan, cfg: SegmentConfig | None = None) -> NDArray[np.bool
     return (gap > breakpoint_threshold(scan.ranges[:-1], dphi, cfg)) | out
 
 
+def _kernel_args(scan: Scan, cfg: SegmentConfig) -> tuple:
+    """A scan and its settings as :mod:`._scan_kernels`' breakpoint kernels take them."""
+    P, r, a = (
+        np.ascontiguousarray(v, dtype=float) for v in (scan.points, scan.ranges, scan.angles)
+    )
+    if not (P.shape == (len(r), 2) and r.shape == a.shape == (len(r),)):  # the kernels index
+        raise ValueError(
+            f"Scan: points {P.shape}, ranges {r.shape}, angles {a.shape}: need (N, 2), (N,), (N,)"
+        )
+    c = (cfg.incidence_deg, cfg.sigma_r, cfg.max_gap_steps)
+    return (P, r, a, *(float(v) for v in c), URG_STEP)
+
+
 def segment(scan: Scan, cfg: SegmentConfig | None = None) -> list[NDArray[np.int64]]:
     """Cut a scan into candidate objects at breakpoints.
 
@@ -284,6 +303,11 @@ def segment(scan: Scan, cfg: SegmentConfig | None = None) -> list[NDArray[np.int
 
 def _segment_bounds(scan: Scan, cfg: SegmentConfig) -> list[tuple[int, int]]:
     """:func:`segment` as ``(start, stop)`` index bounds: segment i is ``scan[start:stop]``."""
+    if kernels.enabled():  # the same numbers in one compiled call (_scan_kernels)
+        from . import _scan_kernels  # noqa: PLC0415 - imports numba: only when turned on
+
+        args = (*_kernel_args(scan, cfg), int(cfg.min_points))
+        return [(a, b) for a, b in _scan_kernels.segment_bounds(*args).tolist()]
     n = len(scan)
     if n == 0:
         return []
@@ -395,6 +419,11 @@ def _wall_directions(
 ) -> Array:
     """:func:`wall_directions` of the segments ``P[a:b]`` of ``bounds``, their
     :func:`_segment_ends` given."""
+    if kernels.enabled() and P.ndim == 2 and P.shape[1] == 2:  # one compiled call
+        from . import _scan_kernels  # noqa: PLC0415 - imports numba: only when turned on
+
+        B = np.array(bounds, dtype=np.int64).reshape(-1, 2)
+        return _scan_kernels.wall_directions(np.ascontiguousarray(P, dtype=float), B, min_length)
     out = []
     for j, (a, b) in enumerate(bounds):
         if b - a < 15:
