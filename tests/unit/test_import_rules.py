@@ -101,7 +101,7 @@ def test_package_imports_without_qi() -> None:
 # of a module is that of its top-level name under nao_teach/ ("sim" for nao_teach/sim/world.py,
 # "__init__" for nao_teach/__init__.py).
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("checks", "environment", "hardware", "geometry", "kernels"),
+    ("checks", "environment", "hardware", "geometry", "_geometry_kernels", "kernels"),
     ("estimation", "perception", "control"),
     ("sim",),
     ("naoqi",),
