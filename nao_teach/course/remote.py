@@ -48,12 +48,15 @@ class WorkerDied(Exception):
 class WorkerProxy:
     """An object that lives in the worker (a student's function, a student's object)."""
 
-    __slots__ = ("_wire_ref", "_impl", "_gen", "__weakref__")
+    __slots__ = ("_wire_ref", "_impl", "_gen", "_exercise", "__weakref__")
 
-    def __init__(self, impl: RemoteImpl, ref: tuple[str, int], gen: int) -> None:
+    def __init__(self, impl: RemoteImpl, ref: tuple[str, int], gen: int, exercise: str) -> None:
         object.__setattr__(self, "_wire_ref", ref)
         object.__setattr__(self, "_impl", impl)
         object.__setattr__(self, "_gen", gen)
+        # the exercise whose module this object came from: the worker guards its calls with
+        # that exercise's reference answers (decided here, never by the student's process)
+        object.__setattr__(self, "_exercise", exercise)
 
     def __getattr__(self, name: str) -> Any:
         if name.startswith("__"):
@@ -63,7 +66,7 @@ class WorkerProxy:
         )
 
     def __call__(self, *args: Any, **kwargs: Any) -> Any:
-        return self._impl._call(self._wire_ref, self._gen, args, kwargs)
+        return self._impl._call(self._wire_ref, self._gen, args, kwargs, self._exercise)
 
     def __repr__(self) -> str:
         return f"<object {self._wire_ref[1]} of the student's code>"
@@ -90,6 +93,7 @@ class RemoteModule(types.ModuleType):
         if cached is not None:
             return cached
         try:
+            impl._exercise = self.__dict__["_nt_name"]  # objects that come back belong to it
             got = impl._request({"op": "getattr", "target": {"$ref": list(ref)}, "name": attr}, gen)
             if isinstance(got, WorkerProxy):  # a function: the same one until the worker ends
                 impl._functions[key] = got
@@ -123,6 +127,7 @@ class RemoteImpl:
         self._functions: dict[tuple[int, str], WorkerProxy] = {}
         self._proxies: dict[tuple[str, int], WorkerProxy] = {}
         self._log = self.scratch / "worker.log"
+        self._exercise = ""  # the exercise of the objects being received (see WorkerProxy)
         self.started = 0  # workers started (one more after each death)
 
     # ----------------------------------------------------------------- the process
@@ -155,7 +160,7 @@ class RemoteImpl:
     def _make_proxy(self, owner: str, number: int) -> WorkerProxy:
         key = (owner, number)
         if key not in self._proxies:
-            self._proxies[key] = WorkerProxy(self, key, self._gen)
+            self._proxies[key] = WorkerProxy(self, key, self._gen, self._exercise)
         return self._proxies[key]
 
     def close_worker(self) -> None:
@@ -201,13 +206,19 @@ class RemoteImpl:
             self._modules[name] = got["module"]._wire_ref
         return self._modules[name], self._gen
 
-    def _call(self, ref: tuple[str, int], gen: int, args: tuple, kwargs: dict) -> Any:
+    def _call(
+        self, ref: tuple[str, int], gen: int, args: tuple, kwargs: dict, exercise: str = ""
+    ) -> Any:
         c = self._codec if self._peer is not None else None
         if c is None or gen != self._gen:
             raise WorkerDied("not run: your code had crashed Python in an earlier call")
         msg = {"op": "call", "target": {"$ref": list(ref)}, "args": c.encode(list(args)),
-               "kwargs": c.encode(dict(kwargs))}  # fmt: skip
-        return self._request(msg, gen)
+               "kwargs": c.encode(dict(kwargs)), "exercise": exercise}  # fmt: skip
+        outer, self._exercise = self._exercise, exercise or self._exercise
+        try:
+            return self._request(msg, gen)
+        finally:
+            self._exercise = outer
 
     def _request(self, msg: dict, gen: int) -> Any:
         if self._peer is None or gen != self._gen:

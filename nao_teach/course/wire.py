@@ -39,7 +39,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["WireError", "Codec", "read_frame", "write_frame", "MAX_FRAME"]
+__all__ = ["WireError", "Codec", "Encoded", "read_frame", "write_frame", "MAX_FRAME"]
 
 MAX_FRAME = 256 * 1024 * 1024  # a frame larger than this is garbage, not data [bytes]
 MAX_DEPTH = 64  # nesting deeper than this is refused (no recursion bomb)
@@ -151,6 +151,19 @@ def _nd_load(body: Any) -> np.ndarray:
         raise WireError(f"an array that is not plain data: {exc}") from None
 
 
+class Encoded:
+    """A value already encoded (JSON-ready): :meth:`Codec.encode` sends ``data`` as it is.
+
+    The worker encodes a student's result while its guard still watches (an object whose
+    ``tobytes``, ``__iter__`` or ``__float__`` runs code would else run it unwatched).
+    """
+
+    __slots__ = ("data",)
+
+    def __init__(self, data: Any) -> None:
+        self.data = data
+
+
 class Codec:
     """Encodes values for one side of the wire and decodes what the other side sent.
 
@@ -209,6 +222,8 @@ class Codec:
             raise WireError(f"a value nested more than {MAX_DEPTH} levels deep")
         if v is None or isinstance(v, bool | str):
             return v
+        if type(v) is Encoded:
+            return v.data
         if isinstance(v, np.generic):
             return {"$npscalar": _nd(np.asarray(v))}
         if isinstance(v, int):

@@ -66,7 +66,6 @@ class _State:
 
 
 def _tripwire(name: str, original: Any, exercise: str) -> Any:
-    @functools.wraps(original, assigned=("__name__", "__qualname__", "__doc__"), updated=())
     def tripwire(*args: Any, **kwargs: Any) -> Any:
         caller = sys._getframe(1).f_code.co_filename
         if exercise in _State.grading and _State.by_file.get(caller) == exercise:
@@ -76,6 +75,9 @@ def _tripwire(name: str, original: Any, exercise: str) -> Any:
             )
         return original(*args, **kwargs)
 
+    # by hand, not functools.wraps: its ``__wrapped__`` would hand the original to anyone
+    for attr in ("__name__", "__qualname__", "__doc__", "__module__"):
+        setattr(tripwire, attr, getattr(original, attr, None))
     return tripwire
 
 
@@ -129,6 +131,117 @@ def _check_origin(module: Any, name: str, value: Any) -> None:
         raise LibraryAnswer(
             f"{name} in your {exercise or 'file'}.py is the package's own "
             f"{lib.replace(':', '.')}: points refused (write it yourself)"
+        )
+
+
+def answer_code(pkg_parent: Path) -> dict[str, dict[tuple[str, str], str]]:
+    """exercise -> {``(real path of the file, function name)``: ``"module.function"``} of each
+    of its reference answers.
+
+    From the names alone (nothing imported, nothing the student's code could have replaced in
+    ``sys.modules``): any code compiled from that file under that name — the function itself,
+    a ``reload`` of its module, a second copy loaded with ``importlib.util`` — is the answer.
+    """
+    out = {}
+    for exercise, names in ANSWERS.items():
+        pairs = {}
+        for name in names:
+            mod_name, _, fn_name = name.partition(":")
+            path = pkg_parent.joinpath(*mod_name.split(".")).with_suffix(".py")
+            pairs[(os.path.realpath(path), fn_name)] = name.replace(":", ".")
+        out[exercise] = pairs
+    return out
+
+
+class Guard:
+    """Watches a graded call: did it run the package's reference answer, did it turn the watch off?
+
+    A profile function (``sys.setprofile``, and ``threading.setprofile`` for every thread started
+    later) is installed before any student file is imported and stays for the worker's life. While
+    a call of exercise E is being graded, any Python frame whose code was compiled from the file
+    of one of E's answers under that answer's name is a hit (in any thread that has the profile
+    function); a call of ``sys.setprofile``/``threading.setprofile``/``_thread.start_new_thread``
+    from outside ``threading`` at any time, or a profile function found replaced, is tampering.
+    Either costs the call its points (:class:`LibraryAnswer`). Everything the guard uses is bound
+    here, before the student's code runs, so patching this module's names changes nothing.
+
+    Known limit: code that reaches this object through ``gc`` or calls C through ``ctypes``
+    can still switch it off; a copy of the package's source under another file name is not
+    detected (the package is public).
+    """
+
+    def __init__(self, forbidden: dict[str, dict[tuple[str, str], str]]) -> None:
+        import _thread
+        import threading
+
+        armed: list[dict] = []
+        hits: list[str] = []
+        tampered: list[str] = []
+        canonical: dict[str, str] = {}
+        realpath = os.path.realpath
+        answer_files = {f for pairs in forbidden.values() for f, _ in pairs}
+        watched = {
+            id(sys.setprofile): "sys.setprofile",
+            id(_thread.start_new_thread): "_thread.start_new_thread",
+        }
+        threading_file = realpath(threading.__file__)
+        setprofile, getprofile = sys.setprofile, sys.getprofile
+
+        def profile(frame: Any, event: str, arg: Any) -> None:
+            if event == "call":
+                if armed:
+                    code = frame.f_code
+                    f = canonical.get(code.co_filename)
+                    if f is None:
+                        f = realpath(code.co_filename)
+                        canonical[code.co_filename] = f if f in answer_files else ""
+                    if f and (f, code.co_name) in armed[-1]:
+                        hits.append(armed[-1][(f, code.co_name)])
+            elif event == "c_call":
+                what = watched.get(id(arg))
+                if what is not None:
+                    caller = realpath(frame.f_code.co_filename)
+                    if what != "_thread.start_new_thread" or caller != threading_file:
+                        tampered.append(what)
+
+        def intact() -> bool:
+            return getprofile() is profile and threading._profile_hook is profile
+
+        def run(exercise: str, thunk: Any, encode: Any) -> Any:
+            """``encode(thunk())`` as :class:`wire.Encoded`, watched as a call of ``exercise``."""
+            armed.append(forbidden.get(exercise, {}))
+            before = len(hits)
+            try:
+                if tampered or not intact():
+                    raise LibraryAnswer(self._tamper(tampered))
+                try:
+                    value = wire.Encoded(encode(thunk()))  # the result's own code, watched too
+                finally:
+                    if len(hits) > before:
+                        raise LibraryAnswer(self._hit(hits[before], exercise))
+                    if tampered or not intact():
+                        raise LibraryAnswer(self._tamper(tampered))
+            finally:
+                armed.pop()
+            return value
+
+        self.run = run
+        threading.setprofile(profile)
+        setprofile(profile)
+
+    @staticmethod
+    def _hit(name: str, exercise: str) -> str:
+        return (
+            f"your {exercise}.py runs the package's own {name}, the reference answer of "
+            "this exercise: points refused (write it yourself)"
+        )
+
+    @staticmethod
+    def _tamper(what: list[str]) -> str:
+        how = what[0] if what else "a replaced profile function"
+        return (
+            f"your code switched off the grader's watch ({how}): points refused (a graded "
+            "function must not call sys.setprofile or start raw threads)"
         )
 
 
@@ -230,8 +343,13 @@ class _BoundCall:
         return f"<method {self._name} of {self._proxy!r}>"
 
 
-def _serve(peer: wire.Peer):
-    codec = peer.codec
+def _serve(peer: wire.Peer, guard: Guard):
+    # Bound now, before any student file is imported: patching this module's names later
+    # (``worker._check_origin = ...``) changes nothing here.
+    codec, run, check_origin, call, exercise_of = (
+        peer.codec, guard.run, _check_origin, _call, _exercise_of
+    )  # fmt: skip
+    module_type, impl_prefix = type(sys), "_nao_teach_impl_"
 
     def serve(op: str, msg: dict) -> Any:
         if op == "import":
@@ -240,20 +358,26 @@ def _serve(peer: wire.Peer):
         if op == "getattr":
             name = str(msg.get("name"))
             value = getattr(target, name)
-            if isinstance(target, type(sys)) and target.__name__.startswith("_nao_teach_impl_"):
-                _check_origin(target, name, value)
+            if isinstance(target, module_type) and target.__name__.startswith(impl_prefix):
+                check_origin(target, name, value)
             return value
         args = codec.decode(msg.get("args", []))
         kwargs = codec.decode(msg.get("kwargs", {}))
         if not isinstance(args, list) or not isinstance(kwargs, dict):
             raise TypeError("a call's arguments must be a list and a dict")
-        if op == "call":
-            return _call(target, args, kwargs)
-        if op == "callmethod":
-            return _call(getattr(target, str(msg.get("name"))), args, kwargs)
-        if op == "ping":
-            return os.getpid()
-        raise ValueError(f"unknown request {op!r}")
+        if op not in ("call", "callmethod"):
+            raise ValueError(f"unknown request {op!r}")
+        # The exercise comes from the grader (the module the function was taken from); the
+        # file's own code name is the fallback only (a student can compile under any name).
+        exercise = msg.get("exercise")
+        if not isinstance(exercise, str) or not exercise:
+            exercise = exercise_of(target) or ""
+
+        def thunk() -> Any:
+            fn = target if op == "call" else getattr(target, str(msg.get("name")))
+            return call(fn, args, kwargs)
+
+        return run(exercise, thunk, codec.encode)
 
     return serve
 
@@ -284,7 +408,8 @@ def main(argv: list[str] | None = None) -> int:
 
     make_proxy.cache = {}  # type: ignore[attr-defined]
     peer = wire.Peer(wire.Codec("w", make_proxy), rfd, wfd, None, where, catch_base=True)
-    peer._serve = _serve(peer)
+    guard = Guard(answer_code(Path(wire.__file__).resolve().parents[2]))
+    peer._serve = _serve(peer, guard)
     while True:
         try:
             frame = wire.read_frame(rfd)
