@@ -66,10 +66,12 @@ class _State:
 
 
 def _tripwire(name: str, original: Any, exercise: str) -> Any:
+    refuse = LibraryAnswer  # bound now: a student's ``worker.LibraryAnswer = ...`` is too late
+
     def tripwire(*args: Any, **kwargs: Any) -> Any:
         caller = sys._getframe(1).f_code.co_filename
         if exercise in _State.grading and _State.by_file.get(caller) == exercise:
-            raise LibraryAnswer(
+            raise refuse(
                 f"{Path(caller).name} calls the package's own {name.replace(':', '.')}, the "
                 "reference answer of this exercise: points refused (write it yourself)"
             )
@@ -111,7 +113,13 @@ def _origin(fn: Any) -> Any:
     return fn
 
 
-def _check_origin(module: Any, name: str, value: Any) -> None:
+def _check_origin(
+    module: Any,
+    name: str,
+    value: Any,
+    _refuse: type = LibraryAnswer,  # bound at definition: patching the module is too late
+    _pkg: str = str(Path(__file__).resolve().parents[1]),
+) -> None:
     """Refuse a graded function that is the package's own (or any code outside the file)."""
     if not callable(value) or isinstance(value, type):
         return
@@ -124,11 +132,11 @@ def _check_origin(module: Any, name: str, value: Any) -> None:
                 if trip is fn:
                     lib = lname
     code = getattr(fn, "__code__", None)
-    pkg = str(Path(wire.__file__).resolve().parents[1])
+    pkg = _pkg
     if lib is None and code is not None and code.co_filename.startswith(pkg + os.sep):
         lib = f"{getattr(fn, '__module__', '?')}:{getattr(fn, '__qualname__', '?')}"
     if lib is not None:
-        raise LibraryAnswer(
+        raise _refuse(
             f"{name} in your {exercise or 'file'}.py is the package's own "
             f"{lib.replace(':', '.')}: points refused (write it yourself)"
         )
@@ -186,6 +194,7 @@ class Guard:
         }
         threading_file = realpath(threading.__file__)
         setprofile, getprofile = sys.setprofile, sys.getprofile
+        refuse, encoded, hit, tamper = LibraryAnswer, wire.Encoded, self._hit, self._tamper
 
         def profile(frame: Any, event: str, arg: Any) -> None:
             if event == "call":
@@ -213,14 +222,14 @@ class Guard:
             before = len(hits)
             try:
                 if tampered or not intact():
-                    raise LibraryAnswer(self._tamper(tampered))
+                    raise refuse(tamper(tampered))
                 try:
-                    value = wire.Encoded(encode(thunk()))  # the result's own code, watched too
+                    value = encoded(encode(thunk()))  # the result's own code, watched too
                 finally:
                     if len(hits) > before:
-                        raise LibraryAnswer(self._hit(hits[before], exercise))
+                        raise refuse(hit(hits[before], exercise))
                     if tampered or not intact():
-                        raise LibraryAnswer(self._tamper(tampered))
+                        raise refuse(tamper(tampered))
             finally:
                 armed.pop()
             return value
@@ -346,14 +355,14 @@ class _BoundCall:
 def _serve(peer: wire.Peer, guard: Guard):
     # Bound now, before any student file is imported: patching this module's names later
     # (``worker._check_origin = ...``) changes nothing here.
-    codec, run, check_origin, call, exercise_of = (
-        peer.codec, guard.run, _check_origin, _call, _exercise_of
+    codec, run, check_origin, call, exercise_of, import_ = (
+        peer.codec, guard.run, _check_origin, _call, _exercise_of, _import
     )  # fmt: skip
     module_type, impl_prefix = type(sys), "_nao_teach_impl_"
 
     def serve(op: str, msg: dict) -> Any:
         if op == "import":
-            return _import(msg.get("name"))
+            return import_(msg.get("name"))
         target = codec.decode(msg.get("target"))
         if op == "getattr":
             name = str(msg.get("name"))

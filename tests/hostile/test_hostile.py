@@ -165,16 +165,26 @@ def test_classmates_keep_their_grades_and_files(graded) -> None:
         assert len(res[name]["sha256"]) == 64
 
 
-def test_library_answer_is_refused_with_a_reason(graded) -> None:
-    for name in ("reference", "wrapper"):
-        tests = graded["results"][name]["exercises"][EXERCISE]["tests"]
-        # the tests of avoid() refuse it; ex07's other function is simply missing here
-        graded_avoid = [t for t in tests if "sonar_wall_range" not in t["name"]]
-        assert graded_avoid, tests
-        for t in graded_avoid:
-            assert t["status"] == "error" and "refused" in t["message"], (name, t)
+# Each reaches the package's own avoid another way: imported, wrapped, unwrapped from the
+# grader's tripwire, reloaded or loaded again from its file, found through gc, exported after
+# patching the worker, computed lazily when the grader reads the result.
+LIBRARY_USERS = ("reference", "wrapper", "unwrapper", "reloader", "gc_finder", "worker_patcher",
+                 "lazy")  # fmt: skip
+
+
+@pytest.mark.parametrize("name", [*LIBRARY_USERS, "unwatcher"])
+def test_library_answer_is_refused_with_a_reason(graded, name) -> None:
+    tests = graded["results"][name]["exercises"][EXERCISE]["tests"]
+    # the tests of avoid() refuse it; ex07's other function is simply missing here
+    graded_avoid = [t for t in tests if "sonar_wall_range" not in t["name"]]
+    assert graded_avoid, tests
+    for t in graded_avoid:
+        assert t["status"] == "error" and "refused" in t["message"], (name, t)
+        if name in LIBRARY_USERS:
             assert "nao_teach.control.avoidance.avoid" in t["message"], (name, t)
-        assert all(t["score"] == 0 for t in tests), (name, tests)
+        else:  # it switched the grader's watch off first: that is what it is told
+            assert "switched off the grader's watch" in t["message"], (name, t)
+    assert all(t["score"] == 0 for t in tests), (name, tests)
 
 
 def test_gradebook_is_complete_and_valid_afterwards(graded) -> None:
