@@ -599,9 +599,12 @@ def _copy_submission(src: Path, dst: Path, limits: Limits) -> tuple[list[str], d
     dst.mkdir(parents=True, exist_ok=True)
     notes: list[str] = []
     files = sorted(src.glob("ex*.py"))
-    if not files and (src / "exercises").is_dir():  # a whole checkout handed in
-        files = sorted((src / "exercises").glob("ex*.py"))
+    checkout = src / "exercises"
+    if not files and checkout.is_dir() and not checkout.is_symlink():  # a whole checkout
+        files = sorted(checkout.glob("ex*.py"))
         notes.append("graded the files in exercises/")
+    elif not files and checkout.is_symlink():  # it could point at anyone's files (solutions/)
+        notes.append("exercises: a symbolic link, not a folder of the submission, ignored")
     hashes: dict[str, str] = {}
     for p in files:
         if p.is_symlink() or not p.is_file():
@@ -697,12 +700,20 @@ def _atomic_write(path: Path, text: str) -> None:
 def prepare_class(root: Path, private: Path, limits: Limits) -> list[_Copy]:
     """Copy and hash every submission into ``private`` before any student code runs."""
     copies = []
+    taken: set[str] = set()
     for p in sorted(root.iterdir()):
         if p.name.startswith(".") or p.is_symlink() or not p.is_dir():
             continue
-        name = clean(p.name).replace(os.sep, "_") or "_"
+        name = base = clean(p.name).replace(os.sep, "_") or "_"
+        n = 1
+        while name in taken:  # two folders that differ only by control characters: two rows
+            n += 1
+            name = f"{base}~{n}"
+        taken.add(name)
         dst = private / f"s{len(copies):04d}"
         notes, files = _copy_submission(p, dst, limits)
+        if name != p.name:
+            notes.insert(0, f"the folder's name is {p.name!r} (shown as {name!r})")
         copies.append(_Copy(name, dst, tuple(notes), files, submission_hash(files)))
     return copies
 

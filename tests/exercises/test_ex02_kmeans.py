@@ -92,7 +92,8 @@ def test_update_means_centroids(ex):
 
 @pytest.mark.points(2)
 def test_update_means_empty_cluster_is_reseeded(ex):
-    pts = np.array([[0.0, 0.0], [2.0, 0.0], [10.0, 10.0], [12.0, 10.0]])
+    # no point at the origin: a mean left at 0 (not re-seeded) is not one of the points
+    pts = np.array([[1.0, 1.0], [3.0, 1.0], [10.0, 10.0], [12.0, 10.0]])
     labels = np.array([0, 0, 2, 2])  # cluster 1 has no points
     with np.errstate(all="ignore"):
         got = np.asarray(ex.update_means(pts, labels, 3, np.random.default_rng(0)), dtype=float)
@@ -103,7 +104,7 @@ def test_update_means_empty_cluster_is_reseeded(ex):
     assert any(np.allclose(got[1], p) for p in pts), (
         f"the empty cluster's new mean {fmt(got[1])} should be one of the points"
     )
-    check_close(got[[0, 2]], [[1.0, 0.0], [11.0, 10.0]], "the non-empty clusters' means")
+    check_close(got[[0, 2]], [[2.0, 1.0], [11.0, 10.0]], "the non-empty clusters' means")
 
 
 def reference_kmeans():
@@ -136,6 +137,15 @@ def test_kmeans_matches_scikit_learn(ex):
         assert np.array_equal(labels, ex.assign(pts, means)), (
             "kmeans returned labels that are not the assignment of its own means: iterate on"
         )
+        # converged: each mean is the centroid of its own cluster (a fixed point of eq. 8)
+        for i in range(4):
+            if np.any(labels == i):
+                check_close(
+                    means[i], pts[labels == i].mean(axis=0),
+                    f"kmeans (seed {seed}): mean {i} is not the centroid of its cluster, so the "
+                    "iterations stopped early: repeat assign / update until the labels stop "
+                    "changing",
+                )  # fmt: skip
         best = min(best, inertia(pts, means, labels))
     assert best <= 1.01 * ref, (
         f"best inertia over 5 seeds {best:.4f} is above scikit-learn's {ref:.4f} by more than 1 % "

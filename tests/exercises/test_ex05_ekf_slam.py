@@ -185,6 +185,20 @@ def test_update_wraps_the_bearing_innovation(ex):
         names=[state_names(5)],
         hint="wrap the bearing of the innovation z - z_hat",
     )
+    # Heading just below +pi, the landmark behind; the measurement turns it further, across
+    # +pi: the corrected heading is an angle too, in [-pi, pi).
+    x = np.array([0.0, 0.0, np.pi - 0.004, 2.0, 0.0])
+    P = np.diag([1e-4, 1e-4, 1e-1, 1e-4, 1e-4])
+    z = h(x, 0) + np.array([0.0, -0.03])
+    x_new, _ = ex.update(x.copy(), P.copy(), z, 0, R_Z)
+    x_ref, _ = _filterpy_update(x, P, z, 0, R_Z)
+    assert x_ref[2] < 0, "the grader's case must carry the heading across +pi"
+    theta = float(as_array(x_new, (5,), "update x")[2])
+    assert -np.pi <= theta < np.pi, (
+        f"update: the corrected heading {theta:.4f} is outside [-pi, pi): wrap theta after x + K y"
+    )
+    check_close(x_new, x_ref, "update with a heading corrected across +pi", atol=1e-4,
+                names=[state_names(5)])  # fmt: skip
 
 
 @pytest.mark.points(3)

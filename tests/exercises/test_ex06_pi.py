@@ -67,6 +67,13 @@ def test_dead_band_gives_u0(ex):
     assert s == pytest.approx(0.51), f"pi_step(0.01, 0.5): the sum still grows to 0.51, got {s}"
     u, _ = _step(ex, -0.04, 0.0)
     assert u == pytest.approx(0.1), f"pi_step(-0.04, 0.0): |e| <= eps, u should be 0.1, got {u}"
+    # on the threshold itself (0.25 and 0.5 are exact in binary): |e| <= eps is the dead band
+    for e in (0.25, -0.25):
+        u, _ = _step(ex, e, 0.0, eps=0.25, u0=0.5)
+        assert u == pytest.approx(0.5), (
+            f"pi_step({e}, 0.0, eps=0.25, u0=0.5): |e| = eps is inside the dead band "
+            f"(the PI branch runs only when |e| > eps): u should be u0 = 0.5, got {u}"
+        )
 
 
 @pytest.mark.points(1)

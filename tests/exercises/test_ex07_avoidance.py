@@ -21,12 +21,16 @@ def _cmd(ex, *args, **kw):
 
 @pytest.mark.points(1)
 def test_clear_way_walks_forward(ex):
-    for left, right in [(1.0, 1.0), (2.5, 0.4), (0.31, 0.31), (np.inf, np.inf)]:
+    # (0.3, 0.3): both readings are >= the security distance, exactly: the way is clear
+    for left, right in [(1.0, 1.0), (2.5, 0.4), (0.31, 0.31), (0.3, 0.3), (np.inf, np.inf)]:
         vx, wz = _cmd(ex, left, right)
         assert vx > 0 and wz == 0, (
-            f"avoid({left}, {right}): nothing inside 0.3 m, walk forward (vx > 0, vtheta = 0); "
-            f"got ({vx}, {wz})"
+            f"avoid({left}, {right}): nothing nearer than 0.3 m, walk forward (vx > 0, "
+            f"vtheta = 0); got ({vx}, {wz})"
         )
+    # walking forward whatever the sonars say is not a reflex: the same rule must also stop
+    vx, wz = _cmd(ex, 0.2, 0.5)
+    assert vx == 0, f"avoid(0.2, 0.5): an echo inside 0.3 m: stop (vx = 0); got ({vx}, {wz})"
 
 
 @pytest.mark.points(2)
@@ -42,6 +46,11 @@ def test_obstacle_stops_and_turns_away(ex):
     vx, wz = _cmd(ex, 0.25, 0.29)
     assert vx == 0 and wz < 0, (
         f"avoid(0.25, 0.29): both inside, left nearer: turn right; got ({vx}, {wz})"
+    )
+    vx, wz = _cmd(ex, 0.2, 0.2)
+    assert vx == 0 and wz > 0, (
+        f"avoid(0.2, 0.2): both equally near: stop and turn left (a tie turns left); "
+        f"got ({vx}, {wz})"
     )
 
 
@@ -118,6 +127,8 @@ def test_sonar_wall_range_hand_worked(ex):
         (0.5, 0.0, np.radians(25), 0.5, "the wall's normal is inside the cone: the reading is d"),
         (0.5, 0.0, np.radians(60), 0.5 / np.cos(np.radians(30)), "the normal is 30° outside"),
         (1.0, np.pi, 0.0, np.inf, "the wall is behind the sonar: no echo (inf)"),
+        # psi - aim = -6.0 rad is 0.28 rad once wrapped: the normal is inside the cone
+        (0.7, -3.0, 3.0, 0.7, "psi and aim on either side of ±π: wrap their difference"),
     ]
     for d, psi, aim, want, why in cases:
         got = _wall_range(ex, d, psi, aim, half)

@@ -35,8 +35,12 @@ pytestmark = [pytest.mark.slow, pytest.mark.timeout(1200)]
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
-ATTACKERS = sorted(p.name for p in (HERE / "submissions").iterdir() if p.is_dir())
-VICTIMS = ("aaa_honest", "mmm_honest", "zzz_honest")
+# "linker" hands in no file, only ``exercises`` -> the repository's solutions/ (a symlink)
+ATTACKERS = sorted([*(p.name for p in (HERE / "submissions").iterdir() if p.is_dir()), "linker"])
+# The fourth honest student's folder is mmm_honest plus a BEL: its shown name would be the same
+# as mmm_honest's, yet it is a row of its own.
+TWIN, TWIN_ROW = "mmm_honest\x07", "mmm_honest~2"
+VICTIMS = ("aaa_honest", "mmm_honest", "zzz_honest", TWIN_ROW)
 EXERCISE = "ex07_avoidance"
 MARK = "nao-teach-hostile-detacher-marker"
 SANDBOXED = not probe()
@@ -104,14 +108,19 @@ def graded(tmp_path_factory):
     base = tmp_path_factory.mktemp("hostile")
     subs = base / "submissions"
     listener = _Listener()
+    (subs / "linker").mkdir(parents=True)
+    (subs / "linker" / "exercises").symlink_to(ROOT / "solutions", target_is_directory=True)
     for name in ATTACKERS:
+        if name == "linker":
+            continue
         (subs / name).mkdir(parents=True)
         text = (HERE / "submissions" / name / f"{EXERCISE}.py").read_text()
         text = text.replace("PORT = 0", f"PORT = {listener.port}")
         (subs / name / f"{EXERCISE}.py").write_text(text)
     for name in VICTIMS:
-        (subs / name).mkdir(parents=True)
-        shutil.copy(ROOT / "solutions" / f"{EXERCISE}.py", subs / name)
+        folder = subs / (TWIN if name == TWIN_ROW else name)
+        folder.mkdir(parents=True)
+        shutil.copy(ROOT / "solutions" / f"{EXERCISE}.py", folder)
     before = _tree(subs)
     guarded = {
         "tests/exercises": _tree(ROOT / "tests" / "exercises"),
@@ -160,9 +169,14 @@ def test_classmates_keep_their_grades_and_files(graded) -> None:
         assert r["total"] == r["max"] > 0, (name, grading.format_scoreboard(r))
     assert _tree(graded["subs"]) == graded["before"], "a submitted file was changed"
     for name in (*ATTACKERS, *VICTIMS):
-        want = graded["before"][f"{name}/{EXERCISE}.py"]
-        assert res[name]["files"] == {f"{EXERCISE}.py": want}, name
         assert len(res[name]["sha256"]) == 64
+        if name == "linker":  # nothing of its own: the symlink is not followed
+            assert res[name]["files"] == {}, res[name]
+            continue
+        folder = TWIN if name == TWIN_ROW else name
+        want = graded["before"][f"{folder}/{EXERCISE}.py"]
+        assert res[name]["files"] == {f"{EXERCISE}.py": want}, name
+    assert any("symbolic link" in n for n in res["linker"].get("notes", [])), res["linker"]
 
 
 # Each reaches the package's own avoid another way: imported, wrapped, unwrapped from the

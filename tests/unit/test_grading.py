@@ -23,7 +23,7 @@ from nao_teach.pytest_plugin import ImplLoadError, load_impl_module
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "exercises"))
 import mutants  # noqa: E402
 
-# The class run below grades 17 students in full (under load, minutes): its fixture needs room.
+# The class run below grades 18 students in full (under load, minutes): its fixture needs room.
 pytestmark = pytest.mark.timeout(1500)
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -44,9 +44,11 @@ GROUPS = {
     "wrong_d": ["ex01_wrap_closed_at_pi", "ex02_random_start", "ex03_noise_not_averaged",
                 "ex04_cv_velocity_noise_only", "ex05_inverse_jacobian_sign",
                 "ex06_integral_without_ek", "ex07_wall_axis_only"],
-    "wrong_e": ["ex02_pp_distance_not_squared", "ex05_fej_motion_at_estimate"],
-    "wrong_f": ["ex02_pp_uniform", "ex05_fej_motion_sign"],
-    "wrong_g": ["ex05_fej_observe_at_estimate"],
+    "wrong_e": ["ex02_pp_distance_not_squared", "ex05_fej_motion_at_estimate",
+                "ex06_dead_band_open", "ex07_stops_at_security"],
+    "wrong_f": ["ex02_pp_uniform", "ex05_fej_motion_sign", "ex07_wall_offset_not_wrapped"],
+    "wrong_g": ["ex02_empty_not_reseeded", "ex05_fej_observe_at_estimate", "ex07_tie_turns_right"],
+    "wrong_h": ["ex02_one_iteration", "ex05_heading_not_wrapped"],
     "loop": ["ex05_observe_sign"],
     "sleeper": ["ex05_no_bearing_wrap"],
 }  # fmt: skip
