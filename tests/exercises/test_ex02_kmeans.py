@@ -126,7 +126,7 @@ def reference_kmeans():
 def test_kmeans_matches_scikit_learn(ex):
     pts = blobs()
     ref = reference_kmeans()(n_clusters=4, n_init=10, random_state=0).fit(pts).inertia_
-    best = np.inf
+    best, runs = np.inf, []
     for seed in range(5):
         means, labels = ex.kmeans(pts, 4, np.random.default_rng(seed))
         means = as_array(means, (4, 2), "kmeans means")
@@ -137,7 +137,14 @@ def test_kmeans_matches_scikit_learn(ex):
         assert np.array_equal(labels, ex.assign(pts, means)), (
             "kmeans returned labels that are not the assignment of its own means: iterate on"
         )
-        # converged: each mean is the centroid of its own cluster (a fixed point of eq. 8)
+        best = min(best, inertia(pts, means, labels))
+        runs.append((seed, means, labels))
+    assert best <= 1.01 * ref, (
+        f"best inertia over 5 seeds {best:.4f} is above scikit-learn's {ref:.4f} by more than 1 % "
+        "(start with k-means++?)"
+    )
+    # converged: each mean is the centroid of its own cluster (a fixed point of eq. 8)
+    for seed, means, labels in runs:
         for i in range(4):
             if np.any(labels == i):
                 check_close(
@@ -146,11 +153,6 @@ def test_kmeans_matches_scikit_learn(ex):
                     "iterations stopped early: repeat assign / update until the labels stop "
                     "changing",
                 )  # fmt: skip
-        best = min(best, inertia(pts, means, labels))
-    assert best <= 1.01 * ref, (
-        f"best inertia over 5 seeds {best:.4f} is above scikit-learn's {ref:.4f} by more than 1 % "
-        "(start with k-means++?)"
-    )
 
 
 @pytest.mark.points(1)
