@@ -301,10 +301,11 @@ def test_hostile_submissions_are_contained(class_results) -> None:
         assert got["score"] == got["max"] > 0, f"{student}: {ex} lost points: {got}"
     loop = _tests(res["loop"], "ex07_avoidance")
     assert loop["test_security_distance_is_used"]["status"] == "timeout", loop
-    assert (
-        "timed out (at ex07_avoidance.py, line 2"
-        in loop["test_security_distance_is_used"]["message"]
-    )
+    # the loop is lines 2-3 (`while ...:` / `pass`): the interrupt lands on either
+    assert re.search(
+        r"timed out \(at ex07_avoidance\.py, line [23]\)",
+        loop["test_security_distance_is_used"]["message"],
+    ), loop["test_security_distance_is_used"]
     # the other tests of avoid() pass (this student's file has no sonar_wall_range: those fail)
     others = {
         t["status"]
