@@ -157,12 +157,37 @@ class _MarkSizes:
         self.getLaserBuffer = sim.getLaserBuffer
 
 
+class _WalkByCommands:
+    """A robot service without its walk-to-a-pose calls (``moveTo``, ``navigateTo``): the loop
+    of Fig. 7 walks by the commands of control_step (``move``), so a run() that hands the walk
+    to NAOqi's own planner does not reach the goal by the exercise's loop."""
+
+    HIDDEN = ("moveTo", "navigateTo")
+
+    def __init__(self, name, service):
+        self._name = name
+        for attr in dir(service):
+            if not attr.startswith("_") and attr not in self.HIDDEN:
+                value = getattr(service, attr)
+                if callable(value):
+                    setattr(self, attr, value)
+
+    def __getattr__(self, attr):
+        if attr in type(self).HIDDEN:
+            raise RuntimeError(
+                f"{self._name}.{attr} is not offered to your run(): walk with the commands of "
+                "control_step (robot.move(vx, vy, vtheta)), period by period"
+            )
+        raise AttributeError(attr)
+
+
 class StudentSession:
     """What the student's ``run`` gets: the robot's NAOqi services and the clock, nothing more.
 
     The simulator stays in the grader's process (the student's code calls it back through the
     worker), so ``run`` must not reach the simulator's internals: no ``backend``, no teleport,
-    no true pose; ``NaoTeachSim`` offers only the three calls of :class:`_MarkSizes`.
+    no true pose; ``NaoTeachSim`` offers only the three calls of :class:`_MarkSizes`, ALMotion
+    and ALNavigation no walk to a pose (:class:`_WalkByCommands`).
     """
 
     ROBOT_SERVICES = ("ALMotion", "ALMemory", "ALLaser", "ALSonar", "ALLandMarkDetection",
@@ -171,6 +196,9 @@ class StudentSession:
     def __init__(self, session):
         names = set(session.services())
         self._services = {n: session.service(n) for n in self.ROBOT_SERVICES if n in names}
+        for n in ("ALMotion", "ALNavigation"):
+            if n in self._services:
+                self._services[n] = _WalkByCommands(n, self._services[n])
         if "NaoTeachSim" in names:
             self._services["NaoTeachSim"] = _MarkSizes(session.service("NaoTeachSim"))
         self._session = session
