@@ -77,10 +77,31 @@ def _libc_prctl():
         return None
 
 
-def rlimit_preexec(memory_mb: float, cpu_s: float, output_mb: float, cgroups=(), die=False):
+def user_tasks() -> int:
+    """How many tasks (processes and threads) this user runs now (Linux ``/proc``; 0 elsewhere)."""
+    uid, n = os.getuid(), 0
+    try:
+        entries = os.listdir("/proc")
+    except OSError:
+        return 0
+    for e in entries:
+        if e.isdigit():
+            try:
+                if os.stat(f"/proc/{e}").st_uid == uid:
+                    n += len(os.listdir(f"/proc/{e}/task"))
+            except OSError:
+                continue
+    return n
+
+
+def rlimit_preexec(
+    memory_mb: float, cpu_s: float, output_mb: float, cgroups=(), die=False, nproc=None
+):
     """A pre-exec function (runs between fork and exec) that joins ``cgroups`` and sets the
     rlimits: address space ``memory_mb`` MiB, ``cpu_s`` CPU seconds, files up to ``output_mb``
-    MiB, no core files; with ``die``, the child is killed when its parent dies (Linux)."""
+    MiB, no core files, with ``nproc`` at most that many tasks of this user (``RLIMIT_NPROC``:
+    the whole user's count, so give it the count now plus the child's share); with ``die``, the
+    child is killed when its parent dies (Linux)."""
     mem = int(memory_mb) * 1024 * 1024
     cpu = max(1, int(cpu_s))
     fsize = int(output_mb) * 1024 * 1024
@@ -102,6 +123,8 @@ def rlimit_preexec(memory_mb: float, cpu_s: float, output_mb: float, cgroups=(),
         resource.setrlimit(resource.RLIMIT_AS, (mem, mem))
         resource.setrlimit(resource.RLIMIT_FSIZE, (fsize, fsize))
         resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
+        if nproc is not None:
+            resource.setrlimit(resource.RLIMIT_NPROC, (nproc, nproc))
 
     return apply
 
@@ -238,9 +261,19 @@ class Sandbox:
     # ----------------------------------------------------------------- limits
 
     def preexec(self):
-        """The child's pre-exec function: the cgroups, then the rlimits (between fork and exec)."""
+        """The child's pre-exec function: the cgroups, then the rlimits (between fork and exec).
+
+        Without a writable ``pids`` cgroup a fork bomb would be stopped by nothing but the user's
+        own process limit (tens of thousands): ``RLIMIT_NPROC`` caps the worker's tree at the
+        user's tasks of now plus ``processes`` (Linux counts the whole user's tasks, also across
+        bubblewrap's user namespace). A student's fork bomb then fails with ``BlockingIOError``
+        in the student's own code, and ends with the worker.
+        """
         lim = self.limits
-        return rlimit_preexec(lim.memory_mb, lim.cpu_s, lim.output_mb, self.cgroups, die=True)
+        nproc = user_tasks() + int(lim.processes) if resource is not None else None
+        return rlimit_preexec(
+            lim.memory_mb, lim.cpu_s, lim.output_mb, self.cgroups, die=True, nproc=nproc
+        )
 
     @classmethod
     def _remove_stale_cgroups(cls) -> None:

@@ -20,6 +20,7 @@ from __future__ import annotations
 import csv
 import hashlib
 import json
+import re
 import shutil
 import socket
 import threading
@@ -29,7 +30,7 @@ from pathlib import Path
 import pytest
 
 from nao_teach import grading
-from nao_teach.course.sandbox import probe
+from nao_teach.course.sandbox import SandboxLimits, probe
 
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(1200)]
 
@@ -219,6 +220,14 @@ def test_killing_the_parent_costs_that_student_only(graded) -> None:
     r = graded["results"]["parent_killer"]
     msgs = [t["message"] for t in r["exercises"][EXERCISE]["tests"]]
     assert msgs and all(m for m in msgs), r
+
+
+def test_a_fork_bomb_is_capped(graded) -> None:
+    # the worker's processes are capped (RLIMIT_NPROC over the user's tasks, a pids cgroup
+    # where writable) at SandboxLimits.processes; uncapped, the bomb would reach its 300
+    msgs = [t["message"] for t in graded["results"]["forker"]["exercises"][EXERCISE]["tests"]]
+    got = [int(m) for m in re.findall(r"forked (\d+) processes", " ".join(msgs))]
+    assert got and max(got) <= SandboxLimits().processes, msgs
 
 
 def test_control_characters_are_stripped(graded) -> None:
