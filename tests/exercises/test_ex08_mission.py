@@ -283,16 +283,28 @@ def test_your_pieces_in_the_package_mission(ex, load_exercise):
     ex05 = load_exercise("ex05_ekf_slam")
     ex06 = load_exercise("ex06_pi")
     ex07 = load_exercise("ex07_avoidance")
-    steps = ex.mission_steps(
-        predict=ex05.predict,
-        update=ex05.update,
-        add_landmark=ex05.add_landmark,
-        pi_step=ex06.pi_step,
-        avoid=ex07.avoid,
-    )
+    calls: dict[str, int] = {}
+
+    def counted(name, fn):
+        # The grader's own wrapper: the mission must run *these* (a mission_steps that swapped
+        # them for the package's defaults would grade the package, not your pieces).
+        def piece(*args, **kwargs):
+            calls[name] = calls.get(name, 0) + 1
+            return fn(*args, **kwargs)
+
+        return piece
+
+    pieces = {"predict": ex05.predict, "update": ex05.update, "add_landmark": ex05.add_landmark,
+              "pi_step": ex06.pi_step, "avoid": ex07.avoid}  # fmt: skip
+    steps = ex.mission_steps(**{n: counted(n, f) for n, f in pieces.items()})
     session, sc = _sim(obstacles=True, seed=1)
     result = _mission().run_mission(session, sc, steps=steps)
     assert result.status == "goal" and result.reached_goal, (
         f"the mission with your pieces ended {result.status!r}: {result.message}"
     )
     assert result.collisions == 0, f"the robot collided {result.collisions} times"
+    unused = [n for n in pieces if calls.get(n, 0) == 0]
+    assert not unused, (
+        f"the mission never called your {', '.join(unused)}: mission_steps must plug in the "
+        f"functions it is given (calls: {calls})"
+    )
