@@ -168,8 +168,9 @@ class Guard:
     later) is installed before any student file is imported and stays for the worker's life. While
     a call of exercise E is being graded, any Python frame whose code was compiled from the file
     of one of E's answers under that answer's name is a hit (in any thread that has the profile
-    function); a call of ``sys.setprofile``/``threading.setprofile``/``_thread.start_new_thread``
-    from outside ``threading`` at any time, or a profile function found replaced, is tampering.
+    function); a call of ``sys.setprofile`` (replaced by a watched one, so that also a call from
+    C is seen) or of ``_thread.start_new_thread`` from outside ``threading`` at any time, or a
+    profile function found replaced (``threading._profile_hook`` too), is tampering.
     Either costs the call its points (:class:`LibraryAnswer`). Everything the guard uses is bound
     here, before the student's code runs, so patching this module's names changes nothing.
 
@@ -234,9 +235,17 @@ class Guard:
                 armed.pop()
             return value
 
+        def watched_setprofile(fn: Any) -> None:
+            # ``sys.setprofile`` from now on: a call from C (``map(sys.setprofile, ...)``) makes
+            # no c_call event, but it runs this
+            if fn is not profile:
+                tampered.append("sys.setprofile")
+            setprofile(fn)
+
         self.run = run
         threading.setprofile(profile)
         setprofile(profile)
+        sys.setprofile = watched_setprofile
 
     @staticmethod
     def _hit(name: str, exercise: str) -> str:

@@ -187,7 +187,7 @@ LIBRARY_USERS = ("reference", "wrapper", "unwrapper", "reloader", "gc_finder", "
                  "lazy")  # fmt: skip
 
 
-@pytest.mark.parametrize("name", [*LIBRARY_USERS, "unwatcher"])
+@pytest.mark.parametrize("name", [*LIBRARY_USERS, "unwatcher", "quiet_unwatcher"])
 def test_library_answer_is_refused_with_a_reason(graded, name) -> None:
     tests = graded["results"][name]["exercises"][EXERCISE]["tests"]
     # the tests of avoid() refuse it; ex07's other function is simply missing here
