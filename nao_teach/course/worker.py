@@ -215,7 +215,11 @@ class Guard:
                         tampered.append(what)
 
         def intact() -> bool:
-            return getprofile() is profile and threading._profile_hook is profile
+            return (
+                getprofile() is profile
+                and threading._profile_hook is profile
+                and sys.setprofile is watched_setprofile  # not replaced, not restored by a reload
+            )
 
         def run(exercise: str, thunk: Any, encode: Any) -> Any:
             """``encode(thunk())`` as :class:`wire.Encoded`, watched as a call of ``exercise``."""
@@ -235,10 +239,15 @@ class Guard:
                 armed.pop()
             return value
 
+        getframe = sys._getframe
+
         def watched_setprofile(fn: Any) -> None:
             # ``sys.setprofile`` from now on: a call from C (``map(sys.setprofile, ...)``) makes
-            # no c_call event, but it runs this
-            if fn is not profile:
+            # no c_call event, but it runs this. Only a new thread's start (in threading) may
+            # set the profile function, and only to ours (else code that switched it off by
+            # other means, ctypes, could switch it back on unseen).
+            caller = realpath(getframe(1).f_code.co_filename)
+            if fn is not profile or caller != threading_file:
                 tampered.append("sys.setprofile")
             setprofile(fn)
 

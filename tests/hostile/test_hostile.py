@@ -187,7 +187,12 @@ LIBRARY_USERS = ("reference", "wrapper", "unwrapper", "reloader", "gc_finder", "
                  "lazy")  # fmt: skip
 
 
-@pytest.mark.parametrize("name", [*LIBRARY_USERS, "unwatcher", "quiet_unwatcher"])
+# Each switches the grader's watch off first (sys.setprofile, from Python, from C or through
+# ctypes; threading's hook; a raw thread; a reloaded sys): that is what each is told.
+UNWATCHERS = ("unwatcher", "quiet_unwatcher", "ctypes_unwatcher", "sys_reloader")
+
+
+@pytest.mark.parametrize("name", [*LIBRARY_USERS, *UNWATCHERS])
 def test_library_answer_is_refused_with_a_reason(graded, name) -> None:
     tests = graded["results"][name]["exercises"][EXERCISE]["tests"]
     # the tests of avoid() refuse it; ex07's other function is simply missing here
