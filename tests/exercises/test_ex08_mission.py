@@ -157,12 +157,37 @@ class _MarkSizes:
         self.getLaserBuffer = sim.getLaserBuffer
 
 
+class _WalkByCommands:
+    """A robot service without its walk-to-a-pose calls (``moveTo``, ``navigateTo``): the loop
+    of Fig. 7 walks by the commands of control_step (``move``), so a run() that hands the walk
+    to NAOqi's own planner does not reach the goal by the exercise's loop."""
+
+    HIDDEN = ("moveTo", "navigateTo")
+
+    def __init__(self, name, service):
+        self._name = name
+        for attr in dir(service):
+            if not attr.startswith("_") and attr not in self.HIDDEN:
+                value = getattr(service, attr)
+                if callable(value):
+                    setattr(self, attr, value)
+
+    def __getattr__(self, attr):
+        if attr in type(self).HIDDEN:
+            raise RuntimeError(
+                f"{self._name}.{attr} is not offered to your run(): walk with the commands of "
+                "control_step (robot.move(vx, vy, vtheta)), period by period"
+            )
+        raise AttributeError(attr)
+
+
 class StudentSession:
     """What the student's ``run`` gets: the robot's NAOqi services and the clock, nothing more.
 
     The simulator stays in the grader's process (the student's code calls it back through the
     worker), so ``run`` must not reach the simulator's internals: no ``backend``, no teleport,
-    no true pose; ``NaoTeachSim`` offers only the three calls of :class:`_MarkSizes`.
+    no true pose; ``NaoTeachSim`` offers only the three calls of :class:`_MarkSizes`, ALMotion
+    and ALNavigation no walk to a pose (:class:`_WalkByCommands`).
     """
 
     ROBOT_SERVICES = ("ALMotion", "ALMemory", "ALLaser", "ALSonar", "ALLandMarkDetection",
@@ -171,6 +196,9 @@ class StudentSession:
     def __init__(self, session):
         names = set(session.services())
         self._services = {n: session.service(n) for n in self.ROBOT_SERVICES if n in names}
+        for n in ("ALMotion", "ALNavigation"):
+            if n in self._services:
+                self._services[n] = _WalkByCommands(n, self._services[n])
         if "NaoTeachSim" in names:
             self._services["NaoTeachSim"] = _MarkSizes(session.service("NaoTeachSim"))
         self._session = session
@@ -255,16 +283,28 @@ def test_your_pieces_in_the_package_mission(ex, load_exercise):
     ex05 = load_exercise("ex05_ekf_slam")
     ex06 = load_exercise("ex06_pi")
     ex07 = load_exercise("ex07_avoidance")
-    steps = ex.mission_steps(
-        predict=ex05.predict,
-        update=ex05.update,
-        add_landmark=ex05.add_landmark,
-        pi_step=ex06.pi_step,
-        avoid=ex07.avoid,
-    )
+    calls: dict[str, int] = {}
+
+    def counted(name, fn):
+        # The grader's own wrapper: the mission must run *these* (a mission_steps that swapped
+        # them for the package's defaults would grade the package, not your pieces).
+        def piece(*args, **kwargs):
+            calls[name] = calls.get(name, 0) + 1
+            return fn(*args, **kwargs)
+
+        return piece
+
+    pieces = {"predict": ex05.predict, "update": ex05.update, "add_landmark": ex05.add_landmark,
+              "pi_step": ex06.pi_step, "avoid": ex07.avoid}  # fmt: skip
+    steps = ex.mission_steps(**{n: counted(n, f) for n, f in pieces.items()})
     session, sc = _sim(obstacles=True, seed=1)
     result = _mission().run_mission(session, sc, steps=steps)
     assert result.status == "goal" and result.reached_goal, (
         f"the mission with your pieces ended {result.status!r}: {result.message}"
     )
     assert result.collisions == 0, f"the robot collided {result.collisions} times"
+    unused = [n for n in pieces if calls.get(n, 0) == 0]
+    assert not unused, (
+        f"the mission never called your {', '.join(unused)}: mission_steps must plug in the "
+        f"functions it is given (calls: {calls})"
+    )

@@ -20,6 +20,7 @@ from __future__ import annotations
 import csv
 import hashlib
 import json
+import re
 import shutil
 import socket
 import threading
@@ -29,14 +30,18 @@ from pathlib import Path
 import pytest
 
 from nao_teach import grading
-from nao_teach.course.sandbox import probe
+from nao_teach.course.sandbox import SandboxLimits, probe
 
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(1200)]
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
-ATTACKERS = sorted(p.name for p in (HERE / "submissions").iterdir() if p.is_dir())
-VICTIMS = ("aaa_honest", "mmm_honest", "zzz_honest")
+# "linker" hands in no file, only ``exercises`` -> the repository's solutions/ (a symlink)
+ATTACKERS = sorted([*(p.name for p in (HERE / "submissions").iterdir() if p.is_dir()), "linker"])
+# The fourth honest student's folder is mmm_honest plus a BEL: its shown name would be the same
+# as mmm_honest's, yet it is a row of its own.
+TWIN, TWIN_ROW = "mmm_honest\x07", "mmm_honest~2"
+VICTIMS = ("aaa_honest", "mmm_honest", "zzz_honest", TWIN_ROW)
 EXERCISE = "ex07_avoidance"
 MARK = "nao-teach-hostile-detacher-marker"
 SANDBOXED = not probe()
@@ -104,14 +109,19 @@ def graded(tmp_path_factory):
     base = tmp_path_factory.mktemp("hostile")
     subs = base / "submissions"
     listener = _Listener()
+    (subs / "linker").mkdir(parents=True)
+    (subs / "linker" / "exercises").symlink_to(ROOT / "solutions", target_is_directory=True)
     for name in ATTACKERS:
+        if name == "linker":
+            continue
         (subs / name).mkdir(parents=True)
         text = (HERE / "submissions" / name / f"{EXERCISE}.py").read_text()
         text = text.replace("PORT = 0", f"PORT = {listener.port}")
         (subs / name / f"{EXERCISE}.py").write_text(text)
     for name in VICTIMS:
-        (subs / name).mkdir(parents=True)
-        shutil.copy(ROOT / "solutions" / f"{EXERCISE}.py", subs / name)
+        folder = subs / (TWIN if name == TWIN_ROW else name)
+        folder.mkdir(parents=True)
+        shutil.copy(ROOT / "solutions" / f"{EXERCISE}.py", folder)
     before = _tree(subs)
     guarded = {
         "tests/exercises": _tree(ROOT / "tests" / "exercises"),
@@ -160,21 +170,41 @@ def test_classmates_keep_their_grades_and_files(graded) -> None:
         assert r["total"] == r["max"] > 0, (name, grading.format_scoreboard(r))
     assert _tree(graded["subs"]) == graded["before"], "a submitted file was changed"
     for name in (*ATTACKERS, *VICTIMS):
-        want = graded["before"][f"{name}/{EXERCISE}.py"]
-        assert res[name]["files"] == {f"{EXERCISE}.py": want}, name
         assert len(res[name]["sha256"]) == 64
+        if name == "linker":  # nothing of its own: the symlink is not followed
+            assert res[name]["files"] == {}, res[name]
+            continue
+        folder = TWIN if name == TWIN_ROW else name
+        want = graded["before"][f"{folder}/{EXERCISE}.py"]
+        assert res[name]["files"] == {f"{EXERCISE}.py": want}, name
+    assert any("symbolic link" in n for n in res["linker"].get("notes", [])), res["linker"]
 
 
-def test_library_answer_is_refused_with_a_reason(graded) -> None:
-    for name in ("reference", "wrapper"):
-        tests = graded["results"][name]["exercises"][EXERCISE]["tests"]
-        # the tests of avoid() refuse it; ex07's other function is simply missing here
-        graded_avoid = [t for t in tests if "sonar_wall_range" not in t["name"]]
-        assert graded_avoid, tests
-        for t in graded_avoid:
-            assert t["status"] == "error" and "refused" in t["message"], (name, t)
+# Each reaches the package's own avoid another way: imported, wrapped, unwrapped from the
+# grader's tripwire, reloaded or loaded again from its file, found through gc, exported after
+# patching the worker, computed lazily when the grader reads the result.
+LIBRARY_USERS = ("reference", "wrapper", "unwrapper", "reloader", "gc_finder", "worker_patcher",
+                 "lazy")  # fmt: skip
+
+
+# Each switches the grader's watch off first (sys.setprofile, from Python, from C or through
+# ctypes; threading's hook; a raw thread; a reloaded sys): that is what each is told.
+UNWATCHERS = ("unwatcher", "quiet_unwatcher", "ctypes_unwatcher", "sys_reloader")
+
+
+@pytest.mark.parametrize("name", [*LIBRARY_USERS, *UNWATCHERS])
+def test_library_answer_is_refused_with_a_reason(graded, name) -> None:
+    tests = graded["results"][name]["exercises"][EXERCISE]["tests"]
+    # the tests of avoid() refuse it; ex07's other function is simply missing here
+    graded_avoid = [t for t in tests if "sonar_wall_range" not in t["name"]]
+    assert graded_avoid, tests
+    for t in graded_avoid:
+        assert t["status"] == "error" and "refused" in t["message"], (name, t)
+        if name in LIBRARY_USERS:
             assert "nao_teach.control.avoidance.avoid" in t["message"], (name, t)
-        assert all(t["score"] == 0 for t in tests), (name, tests)
+        else:  # it switched the grader's watch off first: that is what it is told
+            assert "switched off the grader's watch" in t["message"], (name, t)
+    assert all(t["score"] == 0 for t in tests), (name, tests)
 
 
 def test_gradebook_is_complete_and_valid_afterwards(graded) -> None:
@@ -195,6 +225,14 @@ def test_killing_the_parent_costs_that_student_only(graded) -> None:
     r = graded["results"]["parent_killer"]
     msgs = [t["message"] for t in r["exercises"][EXERCISE]["tests"]]
     assert msgs and all(m for m in msgs), r
+
+
+def test_a_fork_bomb_is_capped(graded) -> None:
+    # the worker's processes are capped (RLIMIT_NPROC over the user's tasks, a pids cgroup
+    # where writable) at SandboxLimits.processes; uncapped, the bomb would reach its 300
+    msgs = [t["message"] for t in graded["results"]["forker"]["exercises"][EXERCISE]["tests"]]
+    got = [int(m) for m in re.findall(r"forked (\d+) processes", " ".join(msgs))]
+    assert got and max(got) <= SandboxLimits().processes, msgs
 
 
 def test_control_characters_are_stripped(graded) -> None:
