@@ -19,6 +19,7 @@ from nao_teach.naoqi.services import (
     NAOqiError,
     SimBackend,
     SimSession,
+    service_names,
     to_plain,
 )
 from nao_teach.sim import sensors
@@ -66,7 +67,9 @@ def test_connect_sim_url_gives_a_session_with_all_services() -> None:
     ):
         assert name in s.services()
         assert s.service(name) is s.service(name)
-    assert set(SERVICE_NAMES) == set(s.services())  # what the tcp server registers
+    # what the tcp server registers: every module but those of NAOqi 2.x (nao4 runs 1.14)
+    assert set(service_names(s.backend)) == set(s.services())
+    assert set(SERVICE_NAMES) - set(s.services()) == {"ALBasicAwareness"}
     with pytest.raises(NAOqiError, match=r"service\('ALFaceDetection'\): no such service"):
         s.service("ALFaceDetection")
     s.close()

@@ -23,6 +23,7 @@ Example
 
 from __future__ import annotations
 
+from .awareness import ALBasicAwareness
 from .backend import SensorRates, SimBackend
 from .base import Extractor, Service
 from .errors import NAOqiError, copy_value, parse_args, to_plain
@@ -37,6 +38,7 @@ from .keys import (
 )
 from .landmarks import ALLandMarkDetection
 from .laser import ALLaser
+from .leds import ALLeds
 from .life import LIFE_STATES, ALAutonomousLife
 from .memory import ALMemory
 from .motion import MOVE_CONFIG_KEYS, ALMotion
@@ -46,7 +48,8 @@ from .posture import POSTURES, ALRobotPosture
 from .profiles import DEFAULT_ROBOT, PROFILES, RobotProfile
 from .session import SERVICE_CLASSES, SERVICE_NAMES, SimSession, make_services, service_names
 from .sonar import ALSonar
-from .speech import ALTextToSpeech
+from .speech import ALAnimatedSpeech, ALTextToSpeech
+from .system import ALBattery, ALSystem
 from .video import COLORSPACES, RESOLUTIONS, ALVideoDevice
 
 __all__ = [
@@ -69,6 +72,11 @@ __all__ = [
     "NaoTeachSim",
     "ALTextToSpeech",
     "ALAutonomousLife",
+    "ALAnimatedSpeech",
+    "ALBasicAwareness",
+    "ALLeds",
+    "ALSystem",
+    "ALBattery",
     "LIFE_STATES",
     "RobotProfile",
     "PROFILES",

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 from typing import Any
 
-from .backend import stamp
+from .backend import SimBackend, stamp
 from .base import Service
 from .errors import NAOqiError, copy_value, parse_args, to_plain
 from .events import Subscriber
+from .joints import JOINTS
 from .keys import (
     DEVICE_KEYS,
     LANDMARK_KEY,
@@ -22,6 +23,36 @@ from .keys import (
 __all__ = ["ALMemory"]
 
 _SONAR_KEYS = frozenset(sonar_keys("Left") + sonar_keys("Right"))
+#: each joint's device keys (2.8 "ALMemory key list" of NAO) -> (joint, what they hold)
+_JOINT_KEYS = {
+    f"Device/SubDeviceList/{j}/{part}/{kind}/Value": (j, part)
+    for j in JOINTS
+    for part, kind in (("Position", "Sensor"), ("Position", "Actuator"), ("Stiffness", "Actuator"))
+}
+#: the touch sensors, bumpers and chest button: their events (the 2.8 "Tactile head", "Bumpers"
+#: and "Chest button" robot pages) and device keys, 0.0 while nothing touches them (the 2-D
+#: robot is never touched; ``raiseEvent("FrontTactilTouched", 1.0)`` plays a touch)
+TOUCH_KEYS = (
+    "FrontTactilTouched",
+    "MiddleTactilTouched",
+    "RearTactilTouched",
+    "HandLeftBackTouched",
+    "HandLeftLeftTouched",
+    "HandLeftRightTouched",
+    "HandRightBackTouched",
+    "HandRightLeftTouched",
+    "HandRightRightTouched",
+    "LeftBumperPressed",
+    "RightBumperPressed",
+    "ChestButtonPressed",
+    *(f"Device/SubDeviceList/Head/Touch/{p}/Sensor/Value" for p in ("Front", "Middle", "Rear")),
+    *(
+        f"Device/SubDeviceList/{f}Foot/Bumper/{s}/Sensor/Value"
+        for f in ("L", "R")
+        for s in ("Left", "Right")
+    ),
+    "Device/SubDeviceList/ChestBoard/Button/Sensor/Value",
+)
 
 
 class ALMemory(Service):
@@ -30,7 +61,10 @@ class ALMemory(Service):
     Keys served (DESIGN §4): ``Device/Laser/Value``, ``Device/SubDeviceList/US/Left/Sensor/Value``
     and ``Value1`` ... ``Value9`` (metres; ``Right`` too), ``LandmarkDetected``,
     ``ALMotion/MoveFailed`` (``[cause, status, [x, y]]``, obstacle in FRAME_ROBOT),
-    ``robotIsWakeUp``, ``robotPosture`` and anything inserted with ``insertData``.
+    ``robotIsWakeUp``, ``robotPosture``, each joint's ``Device/SubDeviceList/<joint>/Position/
+    Sensor/Value`` (and ``Position/Actuator``, ``Stiffness/Actuator``: what ALMotion stored [rad]),
+    the touch, bumper and chest button keys (:data:`TOUCH_KEYS`, 0.0), the battery and LED keys
+    (ALBattery, ALLeds) and anything inserted with ``insertData``.
 
     Events: ``subscriber(name).signal.connect(cb)`` (2.x) and
     ``subscribeToEvent(name, module, method)`` (1.14 and 2.x, the API page): each event calls
@@ -40,6 +74,14 @@ class ALMemory(Service):
     """
 
     NAME = "ALMemory"
+
+    def __init__(self, backend: SimBackend) -> None:
+        super().__init__(backend)
+        with backend.lock:
+            for key in TOUCH_KEYS:
+                backend.memory.setdefault(key, 0.0)
+            for key in _JOINT_KEYS:  # listed (getDataList); the values are read live
+                backend.memory.setdefault(key, 0.0)
 
     def _get_data_key(self, *args: Any) -> str:
         """The key of a ``getData`` call, its arguments checked (NAOqiError naming them)."""
@@ -71,6 +113,10 @@ class ALMemory(Service):
             return b.posture
         if key == "robotIsWakeUp":
             return bool(b.awake)
+        if key in _JOINT_KEYS:
+            joint, part = _JOINT_KEYS[key]
+            with b.lock:
+                return float((b.angles if part == "Position" else b.stiffness)[joint])
         with b.lock:
             if key not in b.memory:
                 raise NAOqiError(

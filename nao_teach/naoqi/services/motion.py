@@ -27,6 +27,7 @@ from .base import Service
 from .errors import NAOqiError, parse_args
 from .gait import MOVE_CONFIG_KEYS, MOVE_CONFIG_TABLES, gait_config, gait_limits
 from .joints import CHAINS, JOINTS
+from .reflexes import MotionReflexes
 from .walk114 import DeprecatedWalk
 
 __all__ = ["ALMotion", "MOVE_CONFIG_KEYS", "JOINTS", "CHAINS"]
@@ -73,7 +74,7 @@ def _values(call: str, what: str, v: Any, n: int) -> list[float]:
     return out  # type: ignore[return-value]
 
 
-class ALMotion(DeprecatedWalk, Service):
+class ALMotion(DeprecatedWalk, MotionReflexes, Service):
     """ALMotion: the walk (FRAME_ROBOT targets, m, rad, m/s), odometry, joints and stiffness."""
 
     NAME = "ALMotion"

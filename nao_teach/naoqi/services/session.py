@@ -4,12 +4,14 @@ from __future__ import annotations
 
 from typing import Any
 
+from .awareness import ALBasicAwareness
 from .backend import SimBackend
 from .base import Service
 from .errors import NAOqiError
 from .events import ModuleCaller
 from .landmarks import ALLandMarkDetection
 from .laser import ALLaser
+from .leds import ALLeds
 from .life import ALAutonomousLife
 from .memory import ALMemory
 from .motion import ALMotion
@@ -17,7 +19,8 @@ from .naoteachsim import NaoTeachSim
 from .navigation import ALNavigation
 from .posture import ALRobotPosture
 from .sonar import ALSonar
-from .speech import ALTextToSpeech
+from .speech import ALAnimatedSpeech, ALTextToSpeech
+from .system import ALBattery, ALSystem
 from .video import ALVideoDevice
 
 __all__ = ["SERVICE_CLASSES", "SERVICE_NAMES", "make_services", "service_names", "SimSession"]
@@ -35,7 +38,12 @@ SERVICE_CLASSES: dict[str, type[Service]] = {
         ALVideoDevice,
         ALRobotPosture,
         ALTextToSpeech,
+        ALAnimatedSpeech,
         ALAutonomousLife,
+        ALBasicAwareness,
+        ALLeds,
+        ALSystem,
+        ALBattery,
         NaoTeachSim,
     )
 }
@@ -43,8 +51,14 @@ SERVICE_NAMES = tuple(SERVICE_CLASSES)
 
 
 def service_names(backend: SimBackend) -> list[str]:
-    """The services the backend's robot offers (ALLaser only with a laser head)."""
-    return [n for n in SERVICE_CLASSES if n != "ALLaser" or backend.profile.laser_head]
+    """The services the backend's robot offers: ALLaser only with a laser head, a module of
+    NAOqi 2.x (``NAOQI_MAJOR = 2``, e.g. ALBasicAwareness) only on a 2.x profile."""
+    major = int(backend.profile.naoqi.split(".")[0])
+    return [
+        n
+        for n, cls in SERVICE_CLASSES.items()
+        if (n != "ALLaser" or backend.profile.laser_head) and cls.NAOQI_MAJOR <= major
+    ]
 
 
 def make_services(backend: SimBackend) -> dict[str, Service]:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import sys
 from typing import Any
 
@@ -9,7 +10,7 @@ from .backend import SimBackend
 from .base import Service
 from .errors import NAOqiError, parse_args
 
-__all__ = ["ALTextToSpeech", "LANGUAGES"]
+__all__ = ["ALTextToSpeech", "ALAnimatedSpeech", "LANGUAGES", "BODY_LANGUAGE_MODES", "plain_text"]
 
 #: languages a NAO ships with (the simulator accepts these for setLanguage)
 LANGUAGES = ("English", "French", "Japanese", "Chinese", "Spanish", "German", "Italian")
@@ -109,3 +110,70 @@ class ALTextToSpeech(Service):
         if name not in self._params:
             raise NAOqiError(f"{call}: unknown parameter {name!r} ({', '.join(self._params)})")
         return self._params[name]
+
+
+#: ALAnimatedSpeech's body language modes, by number (setBodyLanguageMode)
+BODY_LANGUAGE_MODES = ("disabled", "random", "contextual")
+#: the annotations of an animated text: ``^start(animations/...)``, ``^wait(...)``, ``^run(...)``,
+#: ``^mode(...)``, ``^stop(...)``, ``^call(...)`` and the TTS tags such as ``\pau=500\``
+_ANNOTATION = re.compile(r"\^\w+\([^)]*\)|\\\w+=?[^\\]*\\")
+
+
+def plain_text(text: str) -> str:
+    """The words of an animated text, its annotations removed (what the robot says)."""
+    return " ".join(_ANNOTATION.sub(" ", text).split())
+
+
+class ALAnimatedSpeech(Service):
+    """ALAnimatedSpeech (doc.aldebaran.com/2-8/naoqi/audio/alanimatedspeech-api.html).
+
+    ``say(text[, configuration])`` says the text without its annotations through
+    :class:`ALTextToSpeech` (recorded, timed, its events raised); the 2-D robot makes no
+    gestures, so the animations are dropped. The body language mode is kept.
+    """
+
+    NAME = "ALAnimatedSpeech"
+
+    def __init__(self, backend: SimBackend) -> None:
+        super().__init__(backend)
+        self._tts = ALTextToSpeech(backend)
+        self._mode = "contextual"
+
+    def say(self, *args: Any) -> None:
+        """``say(text)`` or ``say(text, configuration)`` (a dict such as
+        ``{"bodyLanguageMode": "contextual"}``); blocks while the robot speaks."""
+        call = self._call("say")
+        text, *cfg = parse_args(
+            call, args, [("text", "str")], [("text", "str"), ("configuration", "any")]
+        )
+        if cfg and not isinstance(cfg[0], dict):
+            raise NAOqiError(f"{call}: configuration must be a dict, got {cfg[0]!r}")
+        mode = cfg[0].get("bodyLanguageMode", self._mode) if cfg else self._mode
+        if mode not in BODY_LANGUAGE_MODES:
+            raise NAOqiError(
+                f"{call}: bodyLanguageMode must be one of disabled, random, contextual"
+            )
+        self._tts.say(plain_text(text))
+
+    def setBodyLanguageMode(self, *args: Any) -> None:  # noqa: N802
+        """``setBodyLanguageMode(mode)``: 0 disabled, 1 random, 2 contextual."""
+        call = self._call("setBodyLanguageMode")
+        (mode,) = parse_args(call, args, [("bodyLanguageMode", "int")])
+        if not 0 <= mode < len(BODY_LANGUAGE_MODES):
+            raise NAOqiError(f"{call}: bodyLanguageMode must be 0, 1 or 2, got {mode}")
+        self._mode = BODY_LANGUAGE_MODES[mode]
+
+    def getBodyLanguageMode(self, *args: Any) -> int:  # noqa: N802
+        parse_args(self._call("getBodyLanguageMode"), args, [])
+        return BODY_LANGUAGE_MODES.index(self._mode)
+
+    def setBodyLanguageModeFromStr(self, *args: Any) -> None:  # noqa: N802
+        call = self._call("setBodyLanguageModeFromStr")
+        (mode,) = parse_args(call, args, [("stringBodyLanguageMode", "str")])
+        if mode not in BODY_LANGUAGE_MODES:
+            raise NAOqiError(f"{call}: mode must be one of disabled, random, contextual")
+        self._mode = mode
+
+    def getBodyLanguageModeToStr(self, *args: Any) -> str:  # noqa: N802
+        parse_args(self._call("getBodyLanguageModeToStr"), args, [])
+        return self._mode
