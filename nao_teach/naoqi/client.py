@@ -468,10 +468,12 @@ class TcpSession:
             msg = _clean_error(fut.error())
             if not self._session.isConnected():
                 raise NAOqiConnectionError(f"service({name!r}): lost {self.url}; {_CHECKLIST}")
-            raise NAOqiError(
-                f"service({name!r}): not offered by {self.url} ({msg}); a NAO without the laser "
-                f"head has no ALLaser"
-            )
+            hint = {
+                "ALLaser": "; a NAO without the laser head has no ALLaser",
+                "ALBasicAwareness": "; NAOqi 1.14 has no ALBasicAwareness (a 2.x robot: "
+                "nao-teach serve --robot nao6)",
+            }.get(name, "")
+            raise NAOqiError(f"service({name!r}): not offered by {self.url} ({msg}){hint}")
         cls = _SimMemory if (name == "ALMemory" and self._fast_laser) else TcpService
         svc = cls(self, name, fut.value())
         with self._lock:

@@ -370,3 +370,64 @@ def test_set_walk_target_velocity_over_plain_qi(server) -> None:
         assert unchangeable == [] and changeable == []
     finally:
         s.close()
+
+
+def _said(url: str) -> list[str]:
+    """What the simulated robot has said so far (ALTextToSpeech.getSaid, simulator only)."""
+    import qi
+
+    s = qi.Session()
+    s.connect(url)
+    try:
+        return list(s.service("ALTextToSpeech").getSaid())
+    finally:
+        s.close()
+
+
+def test_v28_leds_colours_groups_and_post(still) -> None:
+    out = run("v28_leds.py", still, positional=True)
+    assert "eyes red 1.00 green 0.00" in out  # fadeRGB(r, g, b): each LED takes its channel
+    assert "chest blue 1.00" in out and "foot green 1.00" in out  # 0x0000FF and "green"
+    assert "left ear [" + ", ".join(["0.25"] * 10) + "]" in out  # ten ear LEDs
+    assert "face off 0.0" in out and "my group [0.5, 0.5]" in out
+    assert "posted fade done green 1.00" in out
+    assert "ears lit 6.0" in out  # 0, 36, ..., 180 degrees: six of the ten LEDs
+    assert "groups True True 48" in out  # 2 eyes x 8 LEDs x 3 colours
+    assert "refused True" in out and "OK leds" in out
+    assert "Watch my eyes!" in _said(still)
+
+
+def test_v25_reflexes_before_a_walk_and_a_head_touch(server) -> None:
+    out = run("v25_reflexes_walk.py", server)
+    assert "fall manager True" in out
+    assert "move protection False arms True all False" in out  # All: every member on
+    assert "breath False idle False" in out
+    assert "distances 0.30 0.00" in out  # a negative tangential distance is 0 m
+    assert "cycle 10 ms" in out and "touch before 0.0" in out
+    assert "tasks while walking 1 legs free False" in out
+    assert "touched [1.0] walking False" in out  # the event reached the signal; stopMove
+    assert "hands 1.0 0.0" in out and "head yaw 0.30" in out  # joint keys follow ALMotion
+    assert "OK reflexes []" in out
+
+
+@pytest.mark.parametrize("robot", ["nao6", "nao4"])
+def test_v25_basic_awareness_only_on_naoqi_2(robot, nao6, still) -> None:
+    out = run("v25_basic_awareness.py", nao6 if robot == "nao6" else still)
+    if robot == "nao4":  # NAOqi 1.14 has no ALBasicAwareness: ALProxy fails, as on the robot
+        assert out.strip() == "no ALBasicAwareness: True"
+        return
+    assert "version 2.8" in out
+    assert out.count("Running:True") == 2 and "Running:False" in out
+    assert "Touch Stimulus:False" in out and "TrackingMode:BodyRotation" in out
+    assert "paused True running False" in out
+    assert "life disabled, enabled: False" in out and "life solitary, enabled: True" in out
+    assert "refused True" in out and "OK awareness" in out
+
+
+def test_v25_system_battery_and_animated_speech(nao6) -> None:
+    out = run("v25_system_battery.py", nao6)
+    assert "robot nao naoqi 2.8.6.23" in out
+    assert "battery 100 %" in out and "battery key 1.00" in out
+    assert "body language 0 disabled" in out and "no ALSegmentation3D: True" in out
+    # the annotations are not said
+    assert "Hello, I am nao my battery is at 100 percent" in _said(nao6)

@@ -167,9 +167,9 @@ class MotionReflexes:
             parse_args(call, args, [])
             return float(self._flags()[what])
         (d,) = parse_args(call, args, [("distance", "float")])
-        if d < 0:
-            raise NAOqiError(f"{call}: distance {d} must be >= 0 m")
-        self._flags()[what] = d
+        # scripts written for a robot pass small negative values (setTangentialSecurityDistance(
+        # -0.02) in users' code) and run: stored as 0 m, the nearest distance there is
+        self._flags()[what] = max(d, 0.0)
         return None
 
     def setOrthogonalSecurityDistance(self, *args: Any) -> None:  # noqa: N802
