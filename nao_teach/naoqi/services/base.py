@@ -166,16 +166,35 @@ class PostCalls:
 
 
 class Extractor(Service):
-    """A NAOqi extractor module: ``subscribe(name[, period, precision])``, ``unsubscribe(name)``.
+    """A NAOqi extractor module: the ALExtractor API (doc.aldebaran.com/2-8/naoqi/core/
+    alextractor-api.html; 1-14 the same): ``subscribe(name[, period, precision])``,
+    ``unsubscribe(name)``, ``updatePeriod``/``updatePrecision``, ``getCurrentPeriod``/
+    ``getCurrentPrecision`` (the fastest period and finest precision asked by any subscriber),
+    ``getMyPeriod``/``getMyPrecision``, ``getSubscribersInfo``, ``getOutputNames`` and
+    ``getEventList`` (the ALMemory keys and events it writes: ``OUTPUTS``, ``EVENTS``).
 
     Subclasses say which backend set holds their subscribers (:meth:`_subs`) and which device
-    to refresh on a new subscription (``DEVICE``).
+    to refresh on a new subscription (``DEVICE``). The simulator refreshes each device at its
+    own rate whatever the period: a subscription without a period gets that rate, in ms.
     """
 
     DEVICE = ""
+    OUTPUTS: tuple[str, ...] = ()
+    EVENTS: tuple[str, ...] = ()
 
     def _subs(self) -> set[str]:
         raise NotImplementedError
+
+    def _params(self) -> dict[str, list]:
+        """subscriber -> [period ms, precision], kept beside the backend's subscriber set."""
+        params = getattr(self, "_subscriber_params", None)
+        if params is None:
+            params = self._subscriber_params = {}
+        return {n: params.get(n, [self._device_period(), 1.0]) for n in sorted(self._subs())}
+
+    def _device_period(self) -> int:
+        """The device's refresh period [ms]."""
+        return int(round(1000.0 * getattr(self._b.rates, self.DEVICE, 0.1)))
 
     def subscribe(self, *args: Any) -> None:
         """``subscribe(name)`` or ``subscribe(name, period, precision)``: the period in ms
@@ -188,23 +207,88 @@ class Extractor(Service):
             [("name", "str")],
             [("name", "str"), ("period", "int"), ("precision", "float")],
         )
-        if rest and rest[0] <= 0:
-            raise NAOqiError(f"{call}: argument 'period' must be > 0 ms, got {rest[0]}")
-        if rest and not 0.0 <= rest[1] <= 1.0:
-            raise NAOqiError(f"{call}: argument 'precision' must be in [0, 1], got {rest[1]}")
+        self._check_period(call, *rest)
         with self._b.lock:
             self._subs().add(name)
             self._b.invalidate(self.DEVICE)
+            self._params()  # makes the table
+            self._subscriber_params[name] = rest or [self._device_period(), 1.0]
+
+    def _check_period(self, call: str, period: int | None = None, precision: float = 1.0) -> None:
+        if period is not None and period <= 0:
+            raise NAOqiError(f"{call}: argument 'period' must be > 0 ms, got {period}")
+        if not 0.0 <= precision <= 1.0:
+            raise NAOqiError(f"{call}: argument 'precision' must be in [0, 1], got {precision}")
 
     def unsubscribe(self, *args: Any) -> None:
         (name,) = parse_args(self._call("unsubscribe"), args, [("name", "str")])
         with self._b.lock:
-            subs = self._subs()
-            if name not in subs:
-                raise NAOqiError(f"{self._call('unsubscribe')}: {name!r} is not subscribed")
-            subs.discard(name)
+            self._known(self._call("unsubscribe"), name)
+            self._subs().discard(name)
+
+    def _known(self, call: str, name: str) -> list:
+        params = self._params()
+        if name not in params:
+            raise NAOqiError(f"{call}: {name!r} is not subscribed")
+        return params[name]
+
+    def updatePeriod(self, *args: Any) -> None:  # noqa: N802 (NAOqi's names)
+        """``updatePeriod(name, period)`` [ms] of a subscriber."""
+        call = self._call("updatePeriod")
+        name, period = parse_args(call, args, [("name", "str"), ("period", "int")])
+        self._check_period(call, period)
+        with self._b.lock:
+            self._subscriber_params[name] = [period, self._known(call, name)[1]]
+
+    def updatePrecision(self, *args: Any) -> None:  # noqa: N802
+        """``updatePrecision(name, precision)`` in [0, 1] of a subscriber."""
+        call = self._call("updatePrecision")
+        name, precision = parse_args(call, args, [("name", "str"), ("precision", "float")])
+        self._check_period(call, None, precision)
+        with self._b.lock:
+            self._subscriber_params[name] = [self._known(call, name)[0], precision]
+
+    def getMyPeriod(self, *args: Any) -> int:  # noqa: N802
+        call = self._call("getMyPeriod")
+        (name,) = parse_args(call, args, [("name", "str")])
+        with self._b.lock:
+            return int(self._known(call, name)[0])
+
+    def getMyPrecision(self, *args: Any) -> float:  # noqa: N802
+        call = self._call("getMyPrecision")
+        (name,) = parse_args(call, args, [("name", "str")])
+        with self._b.lock:
+            return float(self._known(call, name)[1])
+
+    def getCurrentPeriod(self, *args: Any) -> int:  # noqa: N802
+        """The fastest period asked [ms] (the device's own while nobody is subscribed)."""
+        parse_args(self._call("getCurrentPeriod"), args, [])
+        with self._b.lock:
+            return min([p for p, _ in self._params().values()] or [self._device_period()])
+
+    def getCurrentPrecision(self, *args: Any) -> float:  # noqa: N802
+        """The finest precision asked (1.0 while nobody is subscribed)."""
+        parse_args(self._call("getCurrentPrecision"), args, [])
+        with self._b.lock:
+            return float(max([q for _, q in self._params().values()] or [1.0]))
 
     def getSubscribersInfo(self, *args: Any) -> list:  # noqa: N802
+        """``[[name, period ms, precision], ...]``."""
         parse_args(self._call("getSubscribersInfo"), args, [])
         with self._b.lock:
-            return [[n, 100, 1.0] for n in sorted(self._subs())]
+            return [[n, int(p), float(q)] for n, (p, q) in self._params().items()]
+
+    def getOutputNames(self, *args: Any) -> list[str]:  # noqa: N802
+        """The ALMemory keys the extractor writes."""
+        parse_args(self._call("getOutputNames"), args, [])
+        return list(self.OUTPUTS)
+
+    def getEventList(self, *args: Any) -> list[str]:  # noqa: N802
+        """The ALMemory events the extractor raises."""
+        parse_args(self._call("getEventList"), args, [])
+        return list(self.EVENTS)
+
+    def getMemoryKeyList(self, *args: Any) -> list[str]:  # noqa: N802
+        """Outputs and events together."""
+        parse_args(self._call("getMemoryKeyList"), args, [])
+        return [*self.OUTPUTS, *self.EVENTS]

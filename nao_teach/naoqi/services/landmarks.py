@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from .base import Extractor
+from .keys import LANDMARK_KEY
 
 __all__ = ["ALLandMarkDetection"]
 
@@ -12,6 +13,8 @@ class ALLandMarkDetection(Extractor):
 
     NAME = "ALLandMarkDetection"
     DEVICE = "camera"
+    OUTPUTS = (LANDMARK_KEY,)
+    EVENTS = (LANDMARK_KEY,)
 
     def _subs(self) -> set[str]:
         return self._b.landmark_subscribers

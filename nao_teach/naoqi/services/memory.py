@@ -213,6 +213,38 @@ class ALMemory(Service):
     def subscribeToMicroEvent(self, *args: Any) -> None:  # noqa: N802
         """``subscribeToMicroEvent(name, callbackModule, message, callbackMethod)``."""
         self.subscribeToEvent(*args)
+        self._micro().add(str(args[0]))
+
+    def _micro(self) -> set[str]:
+        """The micro events declared (raised or subscribed to as micro events)."""
+        micro = getattr(self, "_micro_events", None)
+        if micro is None:
+            micro = self._micro_events = set()
+        return micro
+
+    def raiseMicroEvent(self, *args: Any) -> None:  # noqa: N802
+        """``raiseMicroEvent(name, value)``: as :meth:`raiseEvent` (a micro event is an event
+        without the extractor's bookkeeping: the 2.8 ALMemory API page)."""
+        key, value = parse_args(
+            self._call("raiseMicroEvent"), args, [("name", "str"), ("value", "any")]
+        )
+        self._micro().add(key)
+        self.raiseEvent(key, value)
+
+    def getMicroEventList(self, *args: Any) -> list[str]:  # noqa: N802
+        parse_args(self._call("getMicroEventList"), args, [])
+        return sorted(self._micro())
+
+    def getExtractorEvent(self, *args: Any) -> list[str]:  # noqa: N802
+        """``getExtractorEvent(extractorName)``: the events an extractor raises."""
+        from .session import SERVICE_CLASSES  # noqa: PLC0415 (the session imports this module)
+
+        call = self._call("getExtractorEvent")
+        (name,) = parse_args(call, args, [("extractorName", "str")])
+        events = getattr(SERVICE_CLASSES.get(name), "EVENTS", None)
+        if events is None:
+            raise NAOqiError(f"{call}: no extractor named {name!r}")
+        return list(events)
 
     def unsubscribeToMicroEvent(self, *args: Any) -> None:  # noqa: N802
         self.unsubscribeToEvent(*args)

@@ -418,6 +418,27 @@ class ALMotion(DeprecatedWalk, MotionReflexes, Service):
         self._set_angles(call, names, angles)
         self._b.sleep(0.5)
 
+    def angleInterpolationBezier(self, *args: Any) -> None:  # noqa: N802
+        """``angleInterpolationBezier(jointNames, times, controlPoints)``: blocks for the last
+        time [s]; each joint then stands at its last control point's angle (each point
+        ``[angle, handle1, handle2]`` or an angle; the handles shape a curve the 2-D robot has
+        no limb to follow). Choregraphe exports timelines in this form."""
+        call = self._call("angleInterpolationBezier")
+        names, times, points = parse_args(
+            call, args, [("jointNames", "list"), ("times", "list"), ("controlPoints", "list")]
+        )
+        joints = joint_names(call, names)
+        if len(times) != len(joints) or len(points) != len(joints):
+            raise NAOqiError(f"{call}: one row of times and of controlPoints per joint")
+        last = []
+        for row in points:
+            if not (isinstance(row, list | tuple) and row):
+                raise NAOqiError(f"{call}: controlPoints rows must be non-empty lists")
+            p = row[-1]
+            last.append(p[0] if isinstance(p, list | tuple) and p else p)
+        self._set_angles(call, joints, last)
+        self._b.sleep(max([0.0, *_flat_numbers(call, times)]))
+
     def _set_angles(self, call: str, names: Any, angles: Any, *, absolute: bool = True) -> None:
         joints = joint_names(call, names)
         vals = _values(call, "angles", angles, len(joints))

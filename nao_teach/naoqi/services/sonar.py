@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from .base import Extractor
+from .keys import SONAR_EVENTS, sonar_keys
 
 __all__ = ["ALSonar"]
 
@@ -12,6 +13,8 @@ class ALSonar(Extractor):
 
     NAME = "ALSonar"
     DEVICE = "sonar"
+    OUTPUTS = (*sonar_keys("Left"), *sonar_keys("Right"))
+    EVENTS = SONAR_EVENTS
 
     def _subs(self) -> set[str]:
         return self._b.sonar_subscribers

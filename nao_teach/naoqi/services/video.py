@@ -91,6 +91,7 @@ class ALVideoDevice(Service):
         self._handles: dict[str, list[int]] = {}
         self._n = 0
         self._lock = threading.Lock()
+        self._active = 0  # the old setActiveCamera(cameraIndex): top camera at first
 
     def subscribeCamera(self, *args: Any) -> str:  # noqa: N802
         """``subscribeCamera(name, cameraIndex, resolution, colorSpace, fps) -> handle``."""
@@ -109,14 +110,15 @@ class ALVideoDevice(Service):
         return self._subscribe(call, name, cam, res, cs, fps)
 
     def subscribe(self, *args: Any) -> str:
-        """The old ``subscribe(name, resolution, colorSpace, fps) -> handle`` (top camera)."""
+        """The old ``subscribe(name, resolution, colorSpace, fps) -> handle`` (the active
+        camera: top unless ``setActiveCamera(1)``)."""
         call = self._call("subscribe")
         name, res, cs, fps = parse_args(
             call,
             args,
             [("name", "str"), ("resolution", "int"), ("colorSpace", "int"), ("fps", "int")],
         )
-        return self._subscribe(call, name, 0, res, cs, fps)
+        return self._subscribe(call, name, self._active, res, cs, fps)
 
     def _check(self, call: str, cam: int, res: int, cs: int, fps: int) -> None:
         if cam not in (0, 1):
@@ -202,8 +204,30 @@ class ALVideoDevice(Service):
         return self._read("getFrameRate", args, 3)
 
     def setActiveCamera(self, *args: Any) -> bool:  # noqa: N802
-        """``setActiveCamera(handle, cameraIndex)`` (2.x): the handle's camera, 0 or 1."""
+        """``setActiveCamera(handle, cameraIndex)`` (2.x): the handle's camera, 0 or 1; or the
+        older ``setActiveCamera(cameraIndex)``: the camera of :meth:`getActiveCamera` and of
+        the next ``subscribe(name, resolution, colorSpace, fps)``."""
+        if len(args) == 1:
+            call = self._call("setActiveCamera")
+            (cam,) = parse_args(call, args, [("cameraIndex", "int")])
+            self._check(call, cam, 0, 11, 5)
+            self._active = cam
+            return True
         return self._change("setActiveCamera", args, "cameraIndex", 0)
+
+    def getHorizontalFOV(self, *args: Any) -> float:  # noqa: N802
+        """``getHorizontalFOV(cameraIndex)`` [rad] (60.9 degrees, both cameras)."""
+        call = self._call("getHorizontalFOV")
+        (cam,) = parse_args(call, args, [("cameraIndex", "int")])
+        self._check(call, cam, 0, 11, 5)
+        return float(hw.CAMERA_HFOV)
+
+    def getVerticalFOV(self, *args: Any) -> float:  # noqa: N802
+        """``getVerticalFOV(cameraIndex)`` [rad] (47.6 degrees, both cameras)."""
+        call = self._call("getVerticalFOV")
+        (cam,) = parse_args(call, args, [("cameraIndex", "int")])
+        self._check(call, cam, 0, 11, 5)
+        return float(hw.CAMERA_VFOV)
 
     def getImageRemote(self, *args: Any) -> list:  # noqa: N802
         """``getImageRemote(handle)`` -> NAOqi's 12-element image list (bytes at index 6).
@@ -235,11 +259,11 @@ class ALVideoDevice(Service):
         ]
 
     def getActiveCamera(self, *args: Any) -> int:  # noqa: N802
-        """``getActiveCamera()`` (1.14: 0, the top camera) or ``getActiveCamera(handle)`` (2.x:
-        the handle's camera)."""
+        """``getActiveCamera()`` (1.14: the camera ``setActiveCamera(i)`` chose, 0 at first)
+        or ``getActiveCamera(handle)`` (2.x: the handle's camera)."""
         call = self._call("getActiveCamera")
         got = parse_args(call, args, [], [("handle", "str")])
-        return int(self._setting(call, got[0])[0]) if got else 0
+        return int(self._setting(call, got[0])[0]) if got else self._active
 
     def getCameraModel(self, *args: Any) -> int:  # noqa: N802
         """``getCameraModel(cameraIndex)``: 2 = MT9M114 (NAO V4/V5), 3 = OV5640 (NAO6)."""
