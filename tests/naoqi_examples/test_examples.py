@@ -431,3 +431,15 @@ def test_v25_system_battery_and_animated_speech(nao6) -> None:
     assert "body language 0 disabled" in out and "no ALSegmentation3D: True" in out
     # the annotations are not said
     assert "Hello, I am nao my battery is at 100 percent" in _said(nao6)
+
+
+def test_v114_extractor_periods_bottom_camera_and_bezier(still) -> None:
+    out = run("v114_extractors_camera.py", still, positional=True)
+    assert "landmark period 500 mine 500 precision 0.0" in out  # subscribe(name, 500, 0.0)
+    assert "updated [['Test_LandMark', 250, 0.0]]" in out
+    assert "outputs ['LandmarkDetected'] 20" in out  # ten echo keys per sonar
+    assert "sonar events ['SonarLeftDetected', 'SonarRightDetected'," in out
+    assert "after []" in out
+    assert "camera 1 active 1 size 320 240" in out and "fov 60.9 47.6" in out
+    assert "head ['0.25', '-0.40']" in out  # the timeline's last keys
+    assert "micro ['MyMicroEvent'] 42" in out and "OK extractors" in out
