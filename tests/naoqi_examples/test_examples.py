@@ -241,6 +241,7 @@ def test_v25_joints_and_stiffness(still) -> None:
     cmd = [float(v) for v in re.search(r"Command angles: \[(.*)\]", out).group(1).split(",")]
     assert cmd == pytest.approx([math.radians(30), math.radians(15)], abs=1e-4)
     assert "head now [0.2, -0.2]" in out and "OK joints [0.0]" in out
+    assert "head yaw clipped 2.0857" in out  # 150 degrees is beyond HeadYaw's 119.5
 
 
 def test_v25_sonar_on_a_nao6(nao6) -> None:

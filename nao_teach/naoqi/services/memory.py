@@ -8,7 +8,7 @@ from .backend import SimBackend, stamp
 from .base import Service
 from .errors import NAOqiError, copy_value, parse_args, to_plain
 from .events import Subscriber
-from .joints import JOINTS
+from .joints import JOINTS, clip_angle
 from .keys import (
     DEVICE_KEYS,
     LANDMARK_KEY,
@@ -116,7 +116,9 @@ class ALMemory(Service):
         if key in _JOINT_KEYS:
             joint, part = _JOINT_KEYS[key]
             with b.lock:
-                return float((b.angles if part == "Position" else b.stiffness)[joint])
+                if part == "Position":
+                    return clip_angle(joint, float(b.angles[joint]))
+                return float(b.stiffness[joint])
         with b.lock:
             if key not in b.memory:
                 raise NAOqiError(

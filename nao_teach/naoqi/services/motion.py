@@ -26,7 +26,7 @@ from .backend import SimBackend
 from .base import Service
 from .errors import NAOqiError, parse_args
 from .gait import MOVE_CONFIG_KEYS, MOVE_CONFIG_TABLES, gait_config, gait_limits
-from .joints import CHAINS, JOINTS
+from .joints import CHAINS, JOINTS, clip_angle
 from .reflexes import MotionReflexes
 from .walk114 import DeprecatedWalk
 
@@ -374,10 +374,13 @@ class ALMotion(DeprecatedWalk, MotionReflexes, Service):
         names, _ = parse_args(call, args, [("names", "any"), ("useSensors", "bool")])
         joints = joint_names(call, names)
         with self._b.lock:
-            return [float(self._b.angles[j]) for j in joints]
+            # clipped on reading too: the backend starts every joint at 0 rad, outside the
+            # elbow rolls' ranges
+            return [clip_angle(j, float(self._b.angles[j])) for j in joints]
 
     def setAngles(self, *args: Any) -> None:  # noqa: N802
-        """``setAngles(names, angles, fractionMaxSpeed)``: stored; returns at once."""
+        """``setAngles(names, angles, fractionMaxSpeed)``: stored, clipped to each joint's range
+        (:data:`.joints.LIMITS`) as the robot clips them; returns at once."""
         call = self._call("setAngles")
         names, angles, speed = parse_args(
             call, args, [("names", "any"), ("angles", "any"), ("fractionMaxSpeed", "float")]
@@ -394,7 +397,7 @@ class ALMotion(DeprecatedWalk, MotionReflexes, Service):
         d = _values(call, "changes", changes, len(joints))
         with self._b.lock:
             for j, v in zip(joints, d, strict=True):
-                self._b.angles[j] += v
+                self._b.angles[j] = clip_angle(j, self._b.angles[j] + v)
 
     def angleInterpolation(self, *args: Any) -> None:  # noqa: N802
         """``angleInterpolation(names, angles, times, isAbsolute)``: blocks for the last time
@@ -444,7 +447,7 @@ class ALMotion(DeprecatedWalk, MotionReflexes, Service):
         vals = _values(call, "angles", angles, len(joints))
         with self._b.lock:
             for j, v in zip(joints, vals, strict=True):
-                self._b.angles[j] = v if absolute else self._b.angles[j] + v
+                self._b.angles[j] = clip_angle(j, v if absolute else self._b.angles[j] + v)
 
     def setStiffnesses(self, *args: Any) -> None:  # noqa: N802
         """``setStiffnesses(names, stiffnesses)`` in [0, 1]: all zero rests, any > 0 wakes."""

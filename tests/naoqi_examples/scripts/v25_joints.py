@@ -41,6 +41,12 @@ def main(session):
     time.sleep(1.0)
     print("head now", [round(a, 4) for a in motion_service.getAngles("Head", True)])
 
+    # A command beyond a joint's range is clipped to it (the "Joints" page's table)
+    motion_service.setAngles("HeadYaw", 150.0 * almath.TO_RAD, 0.2)
+    time.sleep(1.0)
+    print("head yaw clipped", round(motion_service.getAngles("HeadYaw", True)[0], 4))
+    motion_service.setAngles("HeadYaw", 0.2, 0.2)
+
     # Example showing how to get the names of the body and a summary of the state
     print("body joints", len(motion_service.getBodyNames("Body")))
     print("summary lines", len(motion_service.getSummary().splitlines()) > 3)
