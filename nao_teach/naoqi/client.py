@@ -28,6 +28,7 @@ from urllib.parse import urlsplit
 import numpy as np
 
 from nao_teach.naoqi.services import LASER_KEY, NAOqiError, SimSession, to_plain
+from nao_teach.naoqi.services.errors import NoSuchMethod
 from nao_teach.naoqi.services.events import ModuleCaller
 from nao_teach.naoqi.services.profiles import profile
 
@@ -198,7 +199,7 @@ class TcpService:
             try:
                 remote = getattr(self._obj, method)
             except AttributeError:
-                raise NAOqiError(f"{self._name}.{method}: no such method") from None
+                raise NoSuchMethod(f"{self._name}.{method}: no such method") from None
             fn = self._wrap(method, remote)
             self._methods[method] = fn
         return fn

@@ -418,6 +418,7 @@ def test_v25_basic_awareness_only_on_naoqi_2(robot, nao6, still) -> None:
         assert out.strip() == "no ALBasicAwareness: True"
         return
     assert "version 2.8" in out
+    assert "has setEnabled True has fooBar False" in out  # hasattr works on a proxy
     assert out.count("Running:True") == 2 and "Running:False" in out
     assert "Touch Stimulus:False" in out and "TrackingMode:BodyRotation" in out
     assert "paused True running False" in out

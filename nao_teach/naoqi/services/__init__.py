@@ -26,7 +26,7 @@ from __future__ import annotations
 from .awareness import ALBasicAwareness
 from .backend import SensorRates, SimBackend
 from .base import Extractor, Service
-from .errors import NAOqiError, copy_value, parse_args, to_plain
+from .errors import NAOqiError, NoSuchMethod, copy_value, parse_args, to_plain
 from .events import Signal, Subscriber
 from .keys import (
     DEVICE_KEYS,
@@ -54,6 +54,7 @@ from .video import COLORSPACES, RESOLUTIONS, ALVideoDevice
 
 __all__ = [
     "NAOqiError",
+    "NoSuchMethod",
     "Signal",
     "Subscriber",
     "SensorRates",

@@ -14,7 +14,7 @@ import threading
 from typing import Any
 
 from .backend import SimBackend
-from .errors import NAOqiError, parse_args
+from .errors import NAOqiError, NoSuchMethod, parse_args
 
 __all__ = ["Service", "Extractor"]
 
@@ -161,7 +161,7 @@ class PostCalls:
 
     def __getattr__(self, method: str) -> Any:
         if method.startswith("_") or method not in method_names(self._svc):
-            raise NAOqiError(f"{self._svc.NAME}.post.{method}: no such method")
+            raise NoSuchMethod(f"{self._svc.NAME}.post.{method}: no such method")
         return lambda *args: self._svc.start_task(method, args)
 
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from nao_teach.checks import real
 
-__all__ = ["NAOqiError", "parse_args", "to_plain", "copy_value"]
+__all__ = ["NAOqiError", "NoSuchMethod", "parse_args", "to_plain", "copy_value"]
 
 
 class NAOqiError(RuntimeError):
@@ -23,6 +23,15 @@ class NAOqiError(RuntimeError):
 
     The message names the call, as NAOqi's do, e.g.
     ``ALLaser.setDetectingLength: min 10 outside [20, 5600] mm``.
+    """
+
+
+class NoSuchMethod(NAOqiError, AttributeError):
+    """A method the module does not have.
+
+    An :class:`AttributeError` as well, as ``qi.Object`` and the old ``ALProxy`` raise: a
+    script probing a robot's version with ``hasattr(proxy, "setEnabled")`` gets False
+    instead of an error.
     """
 
 

@@ -42,6 +42,8 @@ except RuntimeError as e:
     print("no ALBasicAwareness:", "ALBasicAwareness" in str(e))
     sys.exit(0)
 print("version", bap.version())
+# 2.4 replaced startAwareness by setEnabled: probe which one the robot has
+print("has setEnabled", hasattr(bap, "setEnabled"), "has fooBar", hasattr(bap, "fooBar"))
 on(args, bap)
 bap.setEnabled(True)
 bap.pauseAwareness()
