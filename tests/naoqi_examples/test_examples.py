@@ -423,6 +423,8 @@ def test_v25_basic_awareness_only_on_naoqi_2(robot, nao6, still) -> None:
     assert "Touch Stimulus:False" in out and "TrackingMode:BodyRotation" in out
     assert "paused True running False" in out
     assert "life disabled, enabled: False" in out and "life solitary, enabled: True" in out
+    assert "ability off, enabled: False False True" in out
+    assert "abilities on, enabled: True" in out
     assert "refused True" in out and "OK awareness" in out
 
 

@@ -22,6 +22,7 @@ from typing import Any
 from .backend import SimBackend
 from .base import Service
 from .errors import NAOqiError, parse_args
+from .life import ability_key
 
 __all__ = ["ALBasicAwareness", "ENGAGEMENT_MODES", "TRACKING_MODES", "STIMULI"]
 
@@ -48,8 +49,13 @@ class ALBasicAwareness(Service):
         self._stimuli = dict.fromkeys(STIMULI, True)
 
     def _life_allows(self) -> bool:
+        """ALAutonomousLife runs the awareness: not while ``disabled``, nor with its
+        BasicAwareness ability switched off."""
         with self._b.lock:
-            return self._b.memory.get(LIFE_STATE_KEY, "solitary") != "disabled"
+            mem = self._b.memory
+            return mem.get(LIFE_STATE_KEY, "solitary") != "disabled" and bool(
+                mem.get(ability_key("BasicAwareness"), True)
+            )
 
     def _choice(self, call: str, what: str, v: str, known: tuple[str, ...]) -> str:
         if v not in known:
@@ -62,7 +68,8 @@ class ALBasicAwareness(Service):
         self._enabled = bool(on)
 
     def isEnabled(self, *args: Any) -> bool:  # noqa: N802
-        """True when enabled and ALAutonomousLife is not ``disabled``."""
+        """True when enabled and ALAutonomousLife allows it (not ``disabled``, the
+        BasicAwareness ability on)."""
         parse_args(self._call("isEnabled"), args, [])
         return self._enabled and self._life_allows()
 

@@ -57,6 +57,12 @@ life.setState("disabled")
 print("life disabled, enabled:", bap.isEnabled())
 life.setState("solitary")
 print("life solitary, enabled:", bap.isEnabled())
+life.setAutonomousAbilityEnabled("BasicAwareness", False)
+life.setAutonomousAbilityEnabled("AutonomousBlinking", False)
+print("ability off, enabled:", bap.isEnabled(), life.getAutonomousAbilityEnabled("BasicAwareness"),
+      life.getAutonomousAbilityEnabled("SpeakingMovement"))
+life.setAutonomousAbilityEnabled("All", True)
+print("abilities on, enabled:", bap.isEnabled())
 try:
     bap.setTrackingMode("Legs")
 except RuntimeError as e:
