@@ -447,3 +447,16 @@ def test_v114_extractor_periods_bottom_camera_and_bezier(still) -> None:
     assert "camera 1 active 1 size 320 240" in out and "fov 60.9 47.6" in out
     assert "head ['0.25', '-0.40']" in out  # the timeline's last keys
     assert "micro ['MyMicroEvent'] 42" in out and "OK extractors" in out
+
+
+def test_v25_whole_body_kick(server) -> None:
+    """The documentation's wbKick example: the balancer calls, the right foot's transform in
+    FRAME_WORLD (0.05 m right of the robot), and a transformInterpolations that blocks."""
+    out = run("v25_wb_kick.py", server)
+    assert "not allowed on this robot" not in out
+    assert "path 3" in out and "kick blocked True" in out and "OK kick False" in out
+    fx, fy = map(float, re.search(r"foot (\S+) (\S+)", out).groups())
+    x, y, th = map(float, re.search(r"robot (\S+) (\S+) (\S+)", out).groups())
+    # the right sole is 0.05 m to the right of the robot frame, in FRAME_WORLD
+    assert fx == pytest.approx(x + 0.05 * math.sin(th), abs=2e-4)
+    assert fy == pytest.approx(y - 0.05 * math.cos(th), abs=2e-4)

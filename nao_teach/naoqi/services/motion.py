@@ -24,6 +24,7 @@ from nao_teach.geometry import compose, inverse
 
 from .backend import SimBackend
 from .base import Service
+from .cartesian import CartesianControl
 from .errors import NAOqiError, parse_args
 from .gait import MOVE_CONFIG_KEYS, MOVE_CONFIG_TABLES, gait_config, gait_limits
 from .joints import CHAINS, JOINTS, clip_angle
@@ -35,10 +36,12 @@ __all__ = ["ALMotion", "MOVE_CONFIG_KEYS", "JOINTS", "CHAINS"]
 _GROUPS = {"Body": JOINTS, "JointActuators": JOINTS, "Joints": JOINTS, "Actuators": JOINTS}
 #: FRAME_TORSO, FRAME_WORLD, FRAME_ROBOT
 FRAMES = (0, 1, 2)
-#: heights above the floor [m] of the parts getTransform/getPosition know (NAO standing)
 #: half the 1.14 gait table's FootSeparation (0.1 m): each foot's offset from the robot frame
 _HALF_FEET = 0.05
+#: heights above the floor [m] of the parts getTransform/getPosition know (NAO standing)
 _PART_HEIGHT = {"Torso": 0.333, "Head": 0.459, "CameraTop": 0.5, "CameraBottom": 0.46}
+#: the legs' effectors (soles): (y, z) in FRAME_ROBOT [m]
+_FEET = {"LLeg": (_HALF_FEET, 0.0), "RLeg": (-_HALF_FEET, 0.0)}
 
 
 def joint_names(call: str, names: Any) -> tuple[str, ...]:
@@ -74,7 +77,7 @@ def _values(call: str, what: str, v: Any, n: int) -> list[float]:
     return out  # type: ignore[return-value]
 
 
-class ALMotion(DeprecatedWalk, MotionReflexes, Service):
+class ALMotion(DeprecatedWalk, MotionReflexes, CartesianControl, Service):
     """ALMotion: the walk (FRAME_ROBOT targets, m, rad, m/s), odometry, joints and stiffness."""
 
     NAME = "ALMotion"
@@ -312,27 +315,30 @@ class ALMotion(DeprecatedWalk, MotionReflexes, Service):
     def getPosition(self, *args: Any) -> list[float]:  # noqa: N802
         """``getPosition(name, frame, useSensors)`` -> Position6D ``[x, y, z, wx, wy, wz]``.
 
-        Known parts: Torso, Head, CameraTop, CameraBottom; frames 0 = FRAME_TORSO,
-        1 = FRAME_WORLD (odometry), 2 = FRAME_ROBOT. The 2-D robot's parts sit above R's
-        origin at their standing heights.
+        Known parts: Torso, Head, CameraTop, CameraBottom (above R's origin at their standing
+        heights) and the legs' effectors LLeg, RLeg (the soles, on the floor FootSeparation
+        0.1 m apart, as :meth:`getFootSteps` places them); frames 0 = FRAME_TORSO,
+        1 = FRAME_WORLD (odometry), 2 = FRAME_ROBOT.
         """
         call = self._call("getPosition")
         name, frame, _ = parse_args(
             call, args, [("name", "str"), ("space", "int"), ("useSensorValues", "bool")]
         )
-        if name not in _PART_HEIGHT:
-            raise NAOqiError(f"{call}: unknown part {name!r} (known: {', '.join(_PART_HEIGHT)})")
+        if name not in _PART_HEIGHT and name not in _FEET:
+            known = ", ".join([*_PART_HEIGHT, *_FEET])
+            raise NAOqiError(f"{call}: unknown part {name!r} (known: {known})")
         if frame not in FRAMES:
             raise NAOqiError(
                 f"{call}: space must be 0 (TORSO), 1 (WORLD) or 2 (ROBOT), got {frame}"
             )
-        z = _PART_HEIGHT[name]
+        y, z = _FEET.get(name, (0.0, _PART_HEIGHT.get(name, 0.0)))
         if frame == 0:
-            return [0.0, 0.0, z - _PART_HEIGHT["Torso"], 0.0, 0.0, 0.0]
+            return [0.0, y, z - _PART_HEIGHT["Torso"], 0.0, 0.0, 0.0]
         if frame == 2:
-            return [0.0, 0.0, z, 0.0, 0.0, 0.0]
+            return [0.0, y, z, 0.0, 0.0, 0.0]
         with self._b.lock:
-            x, y, th = (float(v) for v in self._b.nao.odometry())
+            pose = self._b.nao.odometry()
+        x, y, th = (float(v) for v in compose(pose, [0.0, y, 0.0]))
         return [x, y, z, 0.0, 0.0, th]
 
     def getTransform(self, *args: Any) -> list[float]:  # noqa: N802

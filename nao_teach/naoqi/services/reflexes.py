@@ -39,6 +39,7 @@ _IDLE_CHAINS = ("Body", "Legs", "Arms", "LArm", "RArm", "Head")
 _ORTHOGONAL_DEFAULT = 0.4
 _TANGENTIAL_DEFAULT = 0.1
 _HANDS = ("LHand", "RHand")
+_LEGS = ("Legs", "LLeg", "RLeg")
 #: how long opening or closing a hand takes on a NAO [s] (the call blocks)
 _HAND_SECONDS = 0.5
 
@@ -69,6 +70,7 @@ class MotionReflexes:
                 "diagnosis": True,
                 "orthogonal": _ORTHOGONAL_DEFAULT,
                 "tangential": _TANGENTIAL_DEFAULT,
+                "wb": False,
             }
         return flags
 
@@ -89,9 +91,10 @@ class MotionReflexes:
             return None
         return all(table[m] for m in members)
 
-    def _global_flag(self, what: str, method: str, args: Any) -> Any:
+    def _global_flag(self, what: str, method: str, args: Any, *, setter: bool = False) -> Any:
+        """Set (``setter`` or a ``set...`` method: one bool) or get (no argument) a flag."""
         call = self._call(method)  # type: ignore[attr-defined]
-        if method.startswith("set"):
+        if setter or method.startswith("set"):
             (on,) = parse_args(call, args, [("enable", "bool")])
             self._flags()[what] = bool(on)
             return None
@@ -185,6 +188,55 @@ class MotionReflexes:
 
     def getTangentialSecurityDistance(self, *args: Any) -> float:  # noqa: N802
         return self._distance("tangential", "getTangentialSecurityDistance", args)
+
+    # -- whole body balancer (2.8 "Whole Body control" API page: stored) ----------------------
+
+    def wbEnable(self, *args: Any) -> None:  # noqa: N802
+        """``wbEnable(isEnabled)``: the whole body balancer on or off (stored)."""
+        self._global_flag("wb", "wbEnable", args, setter=True)
+
+    def wbFootState(self, *args: Any) -> None:  # noqa: N802
+        """``wbFootState(stateName, supportLeg)``: Fixed, Plane or Free for Legs, LLeg or RLeg."""
+        call = self._call("wbFootState")  # type: ignore[attr-defined]
+        state, leg = parse_args(call, args, [("stateName", "str"), ("supportLeg", "str")])
+        self._choice(call, "stateName", state, ("Fixed", "Plane", "Free"))
+        self._choice(call, "supportLeg", leg, _LEGS)
+
+    def wbEnableBalanceConstraint(self, *args: Any) -> None:  # noqa: N802
+        """``wbEnableBalanceConstraint(isEnable, supportLeg)``: stored."""
+        call = self._call("wbEnableBalanceConstraint")  # type: ignore[attr-defined]
+        _, leg = parse_args(call, args, [("isEnable", "bool"), ("supportLeg", "str")])
+        self._choice(call, "supportLeg", leg, _LEGS)
+
+    def wbGoToBalance(self, *args: Any) -> None:  # noqa: N802
+        """``wbGoToBalance(supportLeg, duration)``: blocks for ``duration`` [s]."""
+        call = self._call("wbGoToBalance")  # type: ignore[attr-defined]
+        leg, t = parse_args(call, args, [("supportLeg", "str"), ("duration", "float")])
+        self._choice(call, "supportLeg", leg, _LEGS)
+        if t < 0:
+            raise NAOqiError(f"{call}: duration {t} must be >= 0 s")
+        self._b.sleep(t)  # type: ignore[attr-defined]
+
+    def wbEnableEffectorControl(self, *args: Any) -> None:  # noqa: N802
+        """``wbEnableEffectorControl(effectorName, isEnabled)``: Head, LArm or RArm (stored)."""
+        self._wb_effector("wbEnableEffectorControl", args, ("Head", "LArm", "RArm"))
+
+    def wbEnableEffectorOptimization(self, *args: Any) -> None:  # noqa: N802
+        """``wbEnableEffectorOptimization(effectorName, isActive)``: Head, LArm, RArm, LLeg,
+        RLeg (stored)."""
+        self._wb_effector(
+            "wbEnableEffectorOptimization", args, ("Head", "LArm", "RArm", "LLeg", "RLeg")
+        )
+
+    def _wb_effector(self, method: str, args: Any, known: tuple[str, ...]) -> None:
+        call = self._call(method)  # type: ignore[attr-defined]
+        name, _ = parse_args(call, args, [("effectorName", "str"), ("isEnabled", "bool")])
+        self._choice(call, "effectorName", name, known)
+
+    @staticmethod
+    def _choice(call: str, what: str, v: str, known: tuple[str, ...]) -> None:
+        if v not in known:
+            raise NAOqiError(f"{call}: {what} must be one of {', '.join(known)}, got {v!r}")
 
     # -- hands, tasks, sensors -----------------------------------------------------------------
 
