@@ -32,6 +32,24 @@ __all__ = [
     "kBGRColorSpace",
     "kTopCamera",
     "kBottomCamera",
+    "kCameraBrightnessID",
+    "kCameraContrastID",
+    "kCameraSaturationID",
+    "kCameraHueID",
+    "kCameraGainID",
+    "kCameraHFlipID",
+    "kCameraVFlipID",
+    "kCameraAutoExpositionID",
+    "kCameraAutoWhiteBalanceID",
+    "kCameraAutoGainID",
+    "kCameraResolutionID",
+    "kCameraFrameRateID",
+    "kCameraExposureID",
+    "kCameraSelectID",
+    "kCameraSetDefaultParamsID",
+    "kCameraAecAlgorithmID",
+    "kCameraSharpnessID",
+    "kCameraWhiteBalanceID",
 ]
 
 # resolutions: 40x30, 80x60, 160x120, 320x240, 640x480, 1280x960, 2560x1920
@@ -44,3 +62,11 @@ kYUV422ColorSpace, kYUVColorSpace = 9, 10
 kRGBColorSpace, kHSYColorSpace, kBGRColorSpace = 11, 12, 13
 # cameras
 kTopCamera, kBottomCamera = 0, 1
+# camera parameters (the ALVideoDevice "Camera parameters" table; served by
+# nao_teach.naoqi.services.camera_params)
+kCameraBrightnessID, kCameraContrastID, kCameraSaturationID, kCameraHueID = 0, 1, 2, 3
+kCameraGainID, kCameraHFlipID, kCameraVFlipID = 6, 7, 8
+kCameraAutoExpositionID, kCameraAutoWhiteBalanceID, kCameraAutoGainID = 11, 12, 13
+kCameraResolutionID, kCameraFrameRateID, kCameraExposureID = 14, 15, 17
+kCameraSelectID, kCameraSetDefaultParamsID, kCameraAecAlgorithmID = 18, 19, 22
+kCameraSharpnessID, kCameraWhiteBalanceID = 24, 33

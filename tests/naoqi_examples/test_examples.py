@@ -460,3 +460,13 @@ def test_v25_whole_body_kick(server) -> None:
     # the right sole is 0.05 m to the right of the robot frame, in FRAME_WORLD
     assert fx == pytest.approx(x + 0.05 * math.sin(th), abs=2e-4)
     assert fy == pytest.approx(y - 0.05 * math.cos(th), abs=2e-4)
+
+
+def test_v114_camera_select_and_parameters(still) -> None:
+    out = run("v114_camera_select.py", still, positional=True)
+    assert "top 0 320 240" in out and "after select 1 param 1" in out  # setParam(18, 1)
+    assert "auto exposure 1" in out and "manual exposure 0 200" in out
+    assert "resolution 640 480 2" in out  # kCameraResolutionID acts as setResolution
+    assert "default 1" in out and "refused True" in out
+    assert "subscribers ['eyes', 'eyes_1']" in out and "after cleanup []" in out
+    assert "OK camera select" in out

@@ -20,6 +20,7 @@ from nao_teach import hardware as hw
 
 from .backend import SimBackend
 from .base import Service
+from .camera_params import CameraParameters
 from .errors import NAOqiError, parse_args
 
 __all__ = ["ALVideoDevice", "RESOLUTIONS", "COLORSPACES"]
@@ -76,7 +77,7 @@ def _hue(f: np.ndarray, mx: np.ndarray, mn: np.ndarray) -> np.ndarray:
     return np.where(mx > mn, h / 6.0 * 255.0, 0.0)
 
 
-class ALVideoDevice(Service):
+class ALVideoDevice(CameraParameters, Service):
     """ALVideoDevice: cameras 0 (top) and 1 (bottom), NAOqi's resolutions and colour spaces.
 
     The 2-D renderer draws every camera level from its height: the bottom camera, which on a
