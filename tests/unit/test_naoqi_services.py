@@ -1100,3 +1100,81 @@ def test_deprecated_walk_calls_on_1_14_only() -> None:
     with pytest.raises(NAOqiError, match=r"walkTo: not in NAOqi 2.8.* use ALMotion.moveTo"):
         new.walkTo(0.2, 0.0, 0.0)
     assert new.getRobotPosition(False)[0] == pytest.approx(0.3)  # nothing moved
+
+
+# ------------------------------------------------ LEDs, awareness, system, reflexes, extractors
+
+
+def test_leds_fade_rgb_forms_agree_and_time_passes(s: SimSession) -> None:
+    leds, mem = s.service("ALLeds"), s.service("ALMemory")
+    t0 = s.time()
+    leds.fadeRGB("FaceLeds", 0x336699, 0.5)
+    assert s.time() - t0 == pytest.approx(0.5, abs=0.05)  # a fade blocks for its duration
+    by_int = leds.getIntensity("FaceLeds")
+    leds.fadeRGB("FaceLeds", 0x33 / 255, 0x66 / 255, 0x99 / 255, 0.0)
+    assert leds.getIntensity("FaceLeds") == pytest.approx(by_int, abs=1e-12)
+    key = "Device/SubDeviceList/Face/Led/Blue/Right/45Deg/Actuator/Value"
+    assert mem.getData(key) == pytest.approx(0x99 / 255)  # one home: ALMemory's device key
+    with pytest.raises(NAOqiError, match=r"ALLeds.fadeRGB: unknown colour 'purple'"):
+        leds.fadeRGB("FaceLeds", "purple", 0.1)
+    with pytest.raises(NAOqiError, match=r"ALLeds.setIntensity: intensity 1.5 outside \[0, 1\]"):
+        leds.setIntensity("ChestLeds", 1.5)
+    with pytest.raises(NAOqiError, match=r"ALLeds.fadeListRGB: timeList must increase"):
+        leds.fadeListRGB("ChestLeds", [0xFF0000, 0x00FF00], [1.0, 0.5])
+
+
+def test_basic_awareness_only_on_naoqi_2_and_follows_life() -> None:
+    assert "ALBasicAwareness" not in SimSession("aisl_lab", robot="nao4").services()
+    s6 = SimSession("aisl_lab", seed=0, robot="nao6")
+    ba, life = s6.service("ALBasicAwareness"), s6.service("ALAutonomousLife")
+    assert ba.isEnabled() and ba.isRunning()
+    life.setState("disabled")
+    assert not ba.isEnabled()
+    life.setState("interactive")
+    life.setAutonomousAbilityEnabled("BasicAwareness", False)
+    assert not ba.isEnabled() and life.getAutonomousAbilityEnabled("AutonomousBlinking")
+    with pytest.raises(NAOqiError, match=r"setEngagementMode: modeName must be one of"):
+        ba.setEngagementMode("Engaged")
+
+
+def test_motion_reflexes_stored_and_checked(s: SimSession) -> None:
+    m = s.service("ALMotion")
+    assert m.getExternalCollisionProtectionEnabled("All")
+    m.setExternalCollisionProtectionEnabled("Arms", False)
+    assert m.getExternalCollisionProtectionEnabled("Move")
+    assert not m.getExternalCollisionProtectionEnabled("LArm")
+    assert not m.getExternalCollisionProtectionEnabled("All")
+    with pytest.raises(
+        NAOqiError, match=r"setFallManagerEnabled: argument 'enable' must be a bool"
+    ):
+        m.setFallManagerEnabled("no")
+    with pytest.raises(NAOqiError, match=r"openHand: handName must be LHand or RHand"):
+        m.openHand("LArm")
+    m.setAngles("LElbowRoll", 0.5, 0.1)  # positive: beyond the left elbow's range
+    assert m.getAngles("LElbowRoll", True) == [pytest.approx(-0.0349)]
+
+
+def test_extractor_periods_and_subscribers(s: SimSession) -> None:
+    lm = s.service("ALLandMarkDetection")
+    lm.subscribe("a", 500, 0.5)
+    lm.subscribe("b", 300, 0.1)
+    assert lm.getCurrentPeriod() == 300 and lm.getCurrentPrecision() == 0.5
+    lm.updatePeriod("a", 100)
+    assert lm.getCurrentPeriod() == 100 and lm.getMyPeriod("b") == 300
+    lm.unsubscribe("a")
+    assert lm.getSubscribersInfo() == [["b", 300, 0.1]]
+    with pytest.raises(NAOqiError, match=r"updatePeriod: 'a' is not subscribed"):
+        lm.updatePeriod("a", 100)
+    with pytest.raises(NAOqiError, match=r"subscribe: argument 'period' must be > 0 ms"):
+        lm.subscribe("c", 0, 1.0)
+
+
+def test_system_battery_and_joint_keys(s: SimSession) -> None:
+    mem = s.service("ALMemory")
+    assert s.service("ALBattery").getBatteryCharge() == 100
+    assert s.service("ALSystem").systemVersion() == s.backend.profile.naoqi
+    s.service("ALMotion").setStiffnesses("HeadYaw", 0.5)
+    assert mem.getData("Device/SubDeviceList/HeadYaw/Stiffness/Actuator/Value") == 0.5
+    assert "Device/SubDeviceList/HeadYaw/Position/Sensor/Value" in mem.getDataList("HeadYaw")
+    s.service("ALSystem").reboot()
+    assert not s.service("ALMotion").robotIsWakeUp()  # the simulation rests instead
