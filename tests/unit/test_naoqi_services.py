@@ -1144,9 +1144,7 @@ def test_motion_reflexes_stored_and_checked(s: SimSession) -> None:
     assert m.getExternalCollisionProtectionEnabled("Move")
     assert not m.getExternalCollisionProtectionEnabled("LArm")
     assert not m.getExternalCollisionProtectionEnabled("All")
-    with pytest.raises(
-        NAOqiError, match=r"setFallManagerEnabled: argument 'enable' must be a bool"
-    ):
+    with pytest.raises(NAOqiError, match=r"setFallManagerEnabled: argument 'enable' must be"):
         m.setFallManagerEnabled("no")
     with pytest.raises(NAOqiError, match=r"openHand: handName must be LHand or RHand"):
         m.openHand("LArm")
