@@ -33,9 +33,10 @@ def test_services_are_registered(raw_client) -> None:
     # Every service of the in-process session (their list is checked against DESIGN §4 in
     # tests/unit/test_naoqi_services.py) is served over qi.
     names = {s["name"] for s in raw_client.services()}
-    served = set(SERVICE_NAMES) - {"ALBasicAwareness"}  # NAOqi 2.x only; the default is 1.14
+    two_x = {"ALBasicAwareness", "ALTracker"}  # NAOqi 2.x only; the default robot runs 1.14
+    served = set(SERVICE_NAMES) - two_x
     assert len(served) >= 9 and served <= names, sorted(names)
-    assert "ALBasicAwareness" not in names
+    assert not two_x & names
 
 
 def test_laser_rows_honour_detecting_length_and_opening_angle(raw_client) -> None:

@@ -470,3 +470,30 @@ def test_v114_camera_select_and_parameters(still) -> None:
     assert "default 1" in out and "refused True" in out
     assert "subscribers ['eyes', 'eyes_1']" in out and "after cleanup []" in out
     assert "OK camera select" in out
+
+
+@pytest.fixture(scope="module")
+def nao6_walker():
+    """A NAO6 for the tracker's walk (it ends where the walk leaves it)."""
+    yield from _serve("--robot", "nao6")
+
+
+def test_v25_tracker_walks_to_the_mark(nao6_walker, still) -> None:
+    out = run("v25_tracker_landmark.py", nao6_walker)
+    assert "registered ['LandMark']" in out and "active True LandMark Move" in out
+    assert "new target True again False" in out
+    mx, my = map(float, re.search(r"mark in world frame (\S+) (\S+)", out).groups())
+    rx, ry = map(float, re.search(r"robot at (\S+) (\S+)", out).groups())
+    # setRelativePosition([-0.4, 0, 0, 0.05, 0.05, 0.1]): 0.4 m in front, within the threshold
+    assert math.hypot(mx - rx, my - ry) == pytest.approx(0.4, abs=0.05 + 0.02)
+    assert "OK tracker False []" in out
+    # NAOqi 1.14 has no ALTracker
+    import qi
+
+    s = qi.Session()
+    s.connect(still)
+    try:
+        with pytest.raises(RuntimeError, match="ALTracker"):
+            s.service("ALTracker")
+    finally:
+        s.close()

@@ -69,7 +69,7 @@ def test_connect_sim_url_gives_a_session_with_all_services() -> None:
         assert s.service(name) is s.service(name)
     # what the tcp server registers: every module but those of NAOqi 2.x (nao4 runs 1.14)
     assert set(service_names(s.backend)) == set(s.services())
-    assert set(SERVICE_NAMES) - set(s.services()) == {"ALBasicAwareness"}
+    assert set(SERVICE_NAMES) - set(s.services()) == {"ALBasicAwareness", "ALTracker"}
     with pytest.raises(NAOqiError, match=r"service\('ALFaceDetection'\): no such service"):
         s.service("ALFaceDetection")
     s.close()
@@ -1176,3 +1176,25 @@ def test_system_battery_and_joint_keys(s: SimSession) -> None:
     assert "Device/SubDeviceList/HeadYaw/Position/Sensor/Value" in mem.getDataList("HeadYaw")
     s.service("ALSystem").reboot()
     assert not s.service("ALMotion").robotIsWakeUp()  # the simulation rests instead
+
+
+def test_tracker_locates_the_mark_where_the_scenario_has_it() -> None:
+    """getTargetPosition from LandmarkDetected and the documented range: the mark's face, 0.06 m
+    (its radius) in front of the landmark's centre (1.5, 0.5) as seen from the start."""
+    s6 = SimSession("aisl_lab", seed=0, robot="nao6")
+    tr = s6.service("ALTracker")
+    with pytest.raises(NAOqiError, match=r"registerTarget: LandMark needs \[size_m, \[markID"):
+        tr.registerTarget("LandMark", 0.12)
+    tr.registerTarget("LandMark", [0.12, [1]])
+    assert tr.getTargetPosition(1) == []  # not tracked yet
+    tr.track("LandMark")
+    s6.sleep(0.5)
+    assert not tr.isTargetLost()
+    x, y, z = tr.getTargetPosition(1)
+    ray = math.atan2(0.5, 1.5 - 0.3)
+    face = (1.5 - 0.06 * math.cos(ray), 0.5 - 0.06 * math.sin(ray))
+    assert math.dist((x, y), face) < 0.05
+    assert tr.getTargetPosition(2)[0] == pytest.approx(x - 0.3, abs=1e-9)  # robot at (0.3, 0, 0)
+    assert tr.getTargetPosition(0)[2] == pytest.approx(z - 0.333, abs=1e-9)
+    tr.stopTracker()
+    assert not tr.isActive()

@@ -50,6 +50,7 @@ from .session import SERVICE_CLASSES, SERVICE_NAMES, SimSession, make_services, 
 from .sonar import ALSonar
 from .speech import ALAnimatedSpeech, ALTextToSpeech
 from .system import ALBattery, ALSystem
+from .tracker import ALTracker
 from .video import COLORSPACES, RESOLUTIONS, ALVideoDevice
 
 __all__ = [
@@ -78,6 +79,7 @@ __all__ = [
     "ALLeds",
     "ALSystem",
     "ALBattery",
+    "ALTracker",
     "LIFE_STATES",
     "RobotProfile",
     "PROFILES",

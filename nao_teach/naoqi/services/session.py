@@ -21,6 +21,7 @@ from .posture import ALRobotPosture
 from .sonar import ALSonar
 from .speech import ALAnimatedSpeech, ALTextToSpeech
 from .system import ALBattery, ALSystem
+from .tracker import ALTracker
 from .video import ALVideoDevice
 
 __all__ = ["SERVICE_CLASSES", "SERVICE_NAMES", "make_services", "service_names", "SimSession"]
@@ -44,6 +45,7 @@ SERVICE_CLASSES: dict[str, type[Service]] = {
         ALLeds,
         ALSystem,
         ALBattery,
+        ALTracker,
         NaoTeachSim,
     )
 }
