@@ -305,7 +305,7 @@ def test_client_errors_are_clean_naoqi_errors(shared_server) -> None:
         msg = "ALLaser.setOpeningAngle: angle -3.0 outside (-2.35619449, 2.092349795)"
         assert str(ei.value) == msg
         with pytest.raises(NAOqiError, match="not offered"):
-            s.service("ALFaceDetection")
+            s.service("ALSegmentation3D")
         # qi's _async idiom passes through: a future
         fut = s.service("ALMotion").getRobotPosition(True, _async=True)
         assert len(fut.value(3000)) == 3

@@ -446,6 +446,7 @@ def test_v114_extractor_periods_bottom_camera_and_bezier(still) -> None:
     assert "after []" in out
     assert "camera 1 active 1 size 320 240" in out and "fov 60.9 47.6" in out
     assert "head ['0.25', '-0.40']" in out  # the timeline's last keys
+    assert out.count("No face detected") == 3 and "face seen" not in out
     assert "micro ['MyMicroEvent'] 42" in out and "OK extractors" in out
 
 

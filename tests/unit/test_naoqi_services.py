@@ -70,8 +70,8 @@ def test_connect_sim_url_gives_a_session_with_all_services() -> None:
     # what the tcp server registers: every module but those of NAOqi 2.x (nao4 runs 1.14)
     assert set(service_names(s.backend)) == set(s.services())
     assert set(SERVICE_NAMES) - set(s.services()) == {"ALBasicAwareness", "ALTracker"}
-    with pytest.raises(NAOqiError, match=r"service\('ALFaceDetection'\): no such service"):
-        s.service("ALFaceDetection")
+    with pytest.raises(NAOqiError, match=r"service\('ALSegmentation3D'\): no such service"):
+        s.service("ALSegmentation3D")
     s.close()
     with pytest.raises(NAOqiError, match="closed"):
         s.service("ALMotion")
@@ -1198,3 +1198,15 @@ def test_tracker_locates_the_mark_where_the_scenario_has_it() -> None:
     assert tr.getTargetPosition(0)[2] == pytest.approx(z - 0.333, abs=1e-9)
     tr.stopTracker()
     assert not tr.isActive()
+
+
+def test_face_and_red_ball_detection_run_and_see_nothing(s: SimSession) -> None:
+    mem, faces = s.service("ALMemory"), s.service("ALFaceDetection")
+    faces.subscribe("f", 500, 0.0)
+    s.service("ALRedBallDetection").subscribe("b")
+    s.sleep(1.0)
+    assert mem.getData("FaceDetected") == [] and mem.getData("redBallDetected") == []
+    assert mem.getEventHistory("FaceDetected") == []  # never raised: nothing is seen
+    assert faces.getSubscribersInfo() == [["f", 500, 0.0]]
+    assert faces.learnFace("Ada") is False and faces.getLearnedFacesList() == []
+    assert mem.getExtractorEvent("ALRedBallDetection") == ["redBallDetected"]

@@ -52,6 +52,7 @@ from .speech import ALAnimatedSpeech, ALTextToSpeech
 from .system import ALBattery, ALSystem
 from .tracker import ALTracker
 from .video import COLORSPACES, RESOLUTIONS, ALVideoDevice
+from .vision_extractors import ALFaceDetection, ALRedBallDetection
 
 __all__ = [
     "NAOqiError",
@@ -80,6 +81,8 @@ __all__ = [
     "ALSystem",
     "ALBattery",
     "ALTracker",
+    "ALFaceDetection",
+    "ALRedBallDetection",
     "LIFE_STATES",
     "RobotProfile",
     "PROFILES",

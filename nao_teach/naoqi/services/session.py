@@ -23,6 +23,7 @@ from .speech import ALAnimatedSpeech, ALTextToSpeech
 from .system import ALBattery, ALSystem
 from .tracker import ALTracker
 from .video import ALVideoDevice
+from .vision_extractors import ALFaceDetection, ALRedBallDetection
 
 __all__ = ["SERVICE_CLASSES", "SERVICE_NAMES", "make_services", "service_names", "SimSession"]
 
@@ -46,6 +47,8 @@ SERVICE_CLASSES: dict[str, type[Service]] = {
         ALSystem,
         ALBattery,
         ALTracker,
+        ALFaceDetection,
+        ALRedBallDetection,
         NaoTeachSim,
     )
 }

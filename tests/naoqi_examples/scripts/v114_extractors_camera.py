@@ -3,6 +3,7 @@
 # -*- encoding: UTF-8 -*-
 """Extractor periods, the bottom camera and a Choregraphe timeline (NAOqi 1.14, ALProxy)."""
 import sys
+import time
 
 from naoqi import ALProxy
 
@@ -49,6 +50,19 @@ def main(IP, PORT=9559):
     keys.append([[0.0, [3, -0.266667, 0], [3, 0.253333, 0]], [-0.4, [3, -0.253333, 0], [3, 0, 0]]])
     motionProxy.angleInterpolationBezier(names, times, keys)
     print("head", ["%.2f" % a for a in motionProxy.getAngles(["HeadPitch", "HeadYaw"], True)])
+
+    # the 1.14 face detection example: no face in a world of walls and marks
+    faceProxy = ALProxy("ALFaceDetection", IP, PORT)
+    faceProxy.subscribe("Test_Face", period, 0.0)
+    memValue = "FaceDetected"
+    for i in range(0, 3):
+        time.sleep(0.5)
+        val = memoryProxy.getData(memValue)
+        if (val and isinstance(val, list) and len(val) >= 2):
+            print("face seen")
+        else:
+            print("No face detected")
+    faceProxy.unsubscribe("Test_Face")
 
     memoryProxy.raiseMicroEvent("MyMicroEvent", 42)
     print("micro", memoryProxy.getMicroEventList(), memoryProxy.getData("MyMicroEvent"))
