@@ -1210,3 +1210,15 @@ def test_face_and_red_ball_detection_run_and_see_nothing(s: SimSession) -> None:
     assert faces.getSubscribersInfo() == [["f", 500, 0.0]]
     assert faces.learnFace("Ada") is False and faces.getLearnedFacesList() == []
     assert mem.getExtractorEvent("ALRedBallDetection") == ["redBallDetected"]
+
+
+def test_tts_tags_are_not_said_and_animated_speech_drops_annotations(s: SimSession) -> None:
+    tts = s.service("ALTextToSpeech")
+    t0 = s.time()
+    tts.say("\\rspd=80\\ Hello \\pau=500\\ world")
+    said_in = s.time() - t0
+    s.service("ALAnimatedSpeech").say("^start(animations/Stand/Gestures/Hey_1) Hello world")
+    assert tts.getSaid()[-2:] == ["Hello world", "Hello world"]
+    assert said_in == pytest.approx(0.07 * len("Hello world"), abs=0.05)  # timed on the words
+    with pytest.raises(NAOqiError, match=r"ALAnimatedSpeech.say: configuration must be a dict"):
+        s.service("ALAnimatedSpeech").say("Hi", 3)

@@ -10,7 +10,14 @@ from .backend import SimBackend
 from .base import Service
 from .errors import NAOqiError, parse_args
 
-__all__ = ["ALTextToSpeech", "ALAnimatedSpeech", "LANGUAGES", "BODY_LANGUAGE_MODES", "plain_text"]
+__all__ = [
+    "ALTextToSpeech",
+    "ALAnimatedSpeech",
+    "LANGUAGES",
+    "BODY_LANGUAGE_MODES",
+    "plain_text",
+    "spoken_text",
+]
 
 #: languages a NAO ships with (the simulator accepts these for setLanguage)
 LANGUAGES = ("English", "French", "Japanese", "Chinese", "Spanish", "German", "Italian")
@@ -42,6 +49,7 @@ class ALTextToSpeech(Service):
         if lang and lang[0] not in LANGUAGES:
             raise NAOqiError(f"{call}: language {lang[0]!r} not installed ({', '.join(LANGUAGES)})")
         b = self._b
+        text = spoken_text(text)  # what is heard: the TTS tags (\rspd=80\ ...) are not said
         with b.lock:
             b.said.append(text)
         if b.verbose:
@@ -114,14 +122,22 @@ class ALTextToSpeech(Service):
 
 #: ALAnimatedSpeech's body language modes, by number (setBodyLanguageMode)
 BODY_LANGUAGE_MODES = ("disabled", "random", "contextual")
+#: ALTextToSpeech's tags, such as ``\pau=500\`` and ``\rspd=80\``
+_TTS_TAG = re.compile(r"\\\w+=?[^\\]*\\")
 #: the annotations of an animated text: ``^start(animations/...)``, ``^wait(...)``, ``^run(...)``,
-#: ``^mode(...)``, ``^stop(...)``, ``^call(...)`` and the TTS tags such as ``\pau=500\``
-_ANNOTATION = re.compile(r"\^\w+\([^)]*\)|\\\w+=?[^\\]*\\")
+#: ``^mode(...)``, ``^stop(...)``, ``^call(...)``
+_ANNOTATION = re.compile(r"\^\w+\([^)]*\)")
+
+
+def spoken_text(text: str) -> str:
+    """A text without its ALTextToSpeech tags (``\\pau=500\\``, ``\\rspd=80\\``: the 2.8
+    "Using tags for voice tuning" page), spaces collapsed: the words the robot says."""
+    return " ".join(_TTS_TAG.sub(" ", text).split())
 
 
 def plain_text(text: str) -> str:
-    """The words of an animated text, its annotations removed (what the robot says)."""
-    return " ".join(_ANNOTATION.sub(" ", text).split())
+    """The words of an animated text: its ``^start(...)`` annotations and TTS tags removed."""
+    return spoken_text(_ANNOTATION.sub(" ", text))
 
 
 class ALAnimatedSpeech(Service):
