@@ -24,8 +24,9 @@ __all__ = ["ALSystem", "ALBattery", "BATTERY_KEY"]
 BATTERY_KEY = "Device/SubDeviceList/Battery/Charge/Sensor/Value"
 #: the simulated robot's name (a NAO out of the box is called "nao")
 DEFAULT_NAME = "nao"
-#: what freeMemory / totalMemory report [KiB]: NAO V4-V6 have 1 GiB of RAM
-_TOTAL_KIB = 1024 * 1024
+#: what totalMemory reports [KiB]: 1 GiB of RAM on NAO V4/V5, 4 GiB on NAO6 (the "Motherboard"
+#: robot pages); freeMemory reports half of it (the simulator does not measure a robot's memory)
+_TOTAL_KIB = {"nao4": 1024 * 1024, "nao5": 1024 * 1024, "nao6": 4 * 1024 * 1024}
 
 
 class ALSystem(Service):
@@ -36,7 +37,7 @@ class ALSystem(Service):
     def __init__(self, backend: SimBackend) -> None:
         super().__init__(backend)
         self._name = DEFAULT_NAME
-        self._timezone = "Europe/Paris"
+        self._timezone = "Europe/Paris"  # the simulator's choice (set it with setTimezone)
 
     def robotName(self, *args: Any) -> str:  # noqa: N802 (NAOqi's names)
         parse_args(self._call("robotName"), args, [])
@@ -65,13 +66,13 @@ class ALSystem(Service):
         self._timezone = tz
 
     def freeMemory(self, *args: Any) -> int:  # noqa: N802
-        """[KiB] (a constant: the simulator does not measure the robot's memory)."""
+        """[KiB]: half of :meth:`totalMemory` (the simulator does not measure it)."""
         parse_args(self._call("freeMemory"), args, [])
-        return _TOTAL_KIB // 2
+        return _TOTAL_KIB[self._b.profile.name] // 2
 
     def totalMemory(self, *args: Any) -> int:  # noqa: N802
         parse_args(self._call("totalMemory"), args, [])
-        return _TOTAL_KIB
+        return _TOTAL_KIB[self._b.profile.name]
 
     def _power(self, method: str, args: Any) -> bool:
         parse_args(self._call(method), args, [])
