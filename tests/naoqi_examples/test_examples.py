@@ -498,3 +498,16 @@ def test_v25_tracker_walks_to_the_mark(nao6_walker, still) -> None:
             s.service("ALTracker")
     finally:
         s.close()
+
+
+def test_v25_get_limits_of_the_body(still) -> None:
+    out = run("v25_get_limits.py", still)
+    rows = re.findall(
+        r"(\w+):\nminAngle (\S+) maxAngle (\S+) maxVelocity (\S+) maxTorque (\S+)", out
+    )
+    assert len(rows) == 26  # NAO H25 with hands
+    table = {r[0]: tuple(map(float, r[1:])) for r in rows}
+    assert table["HeadYaw"] == (-2.08567, 2.08567, 8.26797, 1.547)
+    assert table["LElbowRoll"][:2] == (-1.54462, -0.0349066)  # mirrored by RElbowRoll
+    assert table["RElbowRoll"][:2] == (0.0349066, 1.54462)
+    assert all(lo < hi and v > 0 and t > 0 for lo, hi, v, t in table.values())

@@ -1149,7 +1149,7 @@ def test_motion_reflexes_stored_and_checked(s: SimSession) -> None:
     with pytest.raises(NAOqiError, match=r"openHand: handName must be LHand or RHand"):
         m.openHand("LArm")
     m.setAngles("LElbowRoll", 0.5, 0.1)  # positive: beyond the left elbow's range
-    assert m.getAngles("LElbowRoll", True) == [pytest.approx(-0.0349)]
+    assert m.getAngles("LElbowRoll", True) == [pytest.approx(-0.0349066)]
 
 
 def test_extractor_periods_and_subscribers(s: SimSession) -> None:

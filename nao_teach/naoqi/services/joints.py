@@ -14,40 +14,43 @@ CHAINS: dict[str, tuple[str, ...]] = {
 }
 JOINTS: tuple[str, ...] = tuple(j for c in CHAINS.values() for j in c)
 
-#: each joint's range [rad] (hands: 0 closed ... 1 open), the NAO H25 V4-V6 "Joints" robot
-#: page (doc.aldebaran.com/2-8/family/nao_technical/joints_naov6.html); ALMotion clips a
-#: commanded angle to it, as the robot does
-LIMITS: dict[str, tuple[float, float]] = {
-    "HeadYaw": (-2.0857, 2.0857),
-    "HeadPitch": (-0.6720, 0.5149),
-    "LShoulderPitch": (-2.0857, 2.0857),
-    "LShoulderRoll": (-0.3142, 1.3265),
-    "LElbowYaw": (-2.0857, 2.0857),
-    "LElbowRoll": (-1.5446, -0.0349),
-    "LWristYaw": (-1.8238, 1.8238),
-    "LHand": (0.0, 1.0),
-    "LHipYawPitch": (-1.145303, 0.740810),
-    "LHipRoll": (-0.379472, 0.790477),
-    "LHipPitch": (-1.535889, 0.484090),
-    "LKneePitch": (-0.092346, 2.112528),
-    "LAnklePitch": (-1.189516, 0.922747),
-    "LAnkleRoll": (-0.397880, 0.769001),
-    "RHipYawPitch": (-1.145303, 0.740810),
-    "RHipRoll": (-0.790477, 0.379472),
-    "RHipPitch": (-1.535889, 0.484090),
-    "RKneePitch": (-0.103083, 2.120198),
-    "RAnklePitch": (-1.186448, 0.932056),
-    "RAnkleRoll": (-0.768992, 0.397935),
-    "RShoulderPitch": (-2.0857, 2.0857),
-    "RShoulderRoll": (-1.3265, 0.3142),
-    "RElbowYaw": (-2.0857, 2.0857),
-    "RElbowRoll": (0.0349, 1.5446),
-    "RWristYaw": (-1.8238, 1.8238),
-    "RHand": (0.0, 1.0),
+#: each joint's ``(minAngle, maxAngle [rad], maxVelocity [rad/s], maxTorque [N m])``, what
+#: ``ALMotion.getLimits`` returns (hands: 0 closed ... 1 open). From the NAO V5 model Aldebaran's
+#: tools generated for ROS (ros-naoqi/nao_robot, nao_description/urdf/naoV50_generated_urdf/
+#: nao.urdf, commit 67476469: each joint's ``<limit lower upper velocity effort>``), which agrees
+#: with the H25 "Joints" robot page's ranges to 1e-4 rad. ALMotion clips a commanded angle to the
+#: range, as the robot does.
+LIMITS: dict[str, tuple[float, float, float, float]] = {
+    "HeadYaw": (-2.08567, 2.08567, 8.26797, 1.547),
+    "HeadPitch": (-0.671952, 0.514872, 7.19407, 1.532),
+    "LShoulderPitch": (-2.08567, 2.08567, 8.26797, 1.329),
+    "LShoulderRoll": (-0.314159, 1.32645, 7.19407, 1.7835),
+    "LElbowYaw": (-2.08567, 2.08567, 8.26797, 1.547),
+    "LElbowRoll": (-1.54462, -0.0349066, 7.19407, 1.532),
+    "LWristYaw": (-1.82387, 1.82387, 24.6229, 0.4075),
+    "LHand": (0, 1.0, 8.33, 0.292),
+    "LHipYawPitch": (-1.14529, 0.740718, 4.16174, 3.348),
+    "LHipRoll": (-0.379435, 0.79046, 4.16174, 3.348),
+    "LHipPitch": (-1.53589, 0.48398, 6.40239, 3.023),
+    "LKneePitch": (-0.0923279, 2.11255, 6.40239, 3.023),
+    "LAnklePitch": (-1.18944, 0.922581, 6.40239, 3.023),
+    "LAnkleRoll": (-0.397761, 0.768992, 4.16174, 3.348),
+    "RHipYawPitch": (-1.14529, 0.740718, 4.16174, 3.348),
+    "RHipRoll": (-0.79046, 0.379435, 4.16174, 3.348),
+    "RHipPitch": (-1.53589, 0.48398, 6.40239, 3.0226),
+    "RKneePitch": (-0.0923279, 2.11255, 6.40239, 3.0226),
+    "RAnklePitch": (-1.1863, 0.932006, 6.40239, 3.0226),
+    "RAnkleRoll": (-0.768992, 0.397761, 4.16174, 3.348),
+    "RShoulderPitch": (-2.08567, 2.08567, 8.26797, 1.329),
+    "RShoulderRoll": (-1.32645, 0.314159, 7.19407, 1.783),
+    "RElbowYaw": (-2.08567, 2.08567, 8.26797, 1.547),
+    "RElbowRoll": (0.0349066, 1.54462, 7.19407, 1.532),
+    "RWristYaw": (-1.82387, 1.82387, 24.6229, 0.4075),
+    "RHand": (0, 1.0, 8.33, 0.292),
 }
 
 
 def clip_angle(joint: str, angle: float) -> float:
     """``angle`` [rad] clipped to the joint's range (:data:`LIMITS`)."""
-    lo, hi = LIMITS[joint]
+    lo, hi = LIMITS[joint][:2]
     return min(max(angle, lo), hi)

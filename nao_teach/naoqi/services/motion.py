@@ -27,7 +27,7 @@ from .base import Service
 from .cartesian import CartesianControl
 from .errors import NAOqiError, parse_args
 from .gait import MOVE_CONFIG_KEYS, MOVE_CONFIG_TABLES, gait_config, gait_limits
-from .joints import CHAINS, JOINTS, clip_angle
+from .joints import CHAINS, JOINTS, LIMITS, clip_angle
 from .reflexes import MotionReflexes
 from .walk114 import DeprecatedWalk
 
@@ -370,6 +370,13 @@ class ALMotion(DeprecatedWalk, MotionReflexes, CartesianControl, Service):
     def getBodyNames(self, *args: Any) -> list[str]:  # noqa: N802
         (name,) = parse_args(self._call("getBodyNames"), args, [("name", "str")])
         return list(joint_names(self._call("getBodyNames"), name))
+
+    def getLimits(self, *args: Any) -> list[list[float]]:  # noqa: N802
+        """``getLimits(name)`` -> ``[[minAngle, maxAngle, maxVelocity, maxTorque], ...]`` per joint
+        of a joint, chain or "Body" [rad, rad, rad/s, N m] (:data:`.joints.LIMITS`)."""
+        call = self._call("getLimits")
+        (name,) = parse_args(call, args, [("name", "str")])
+        return [list(LIMITS[j]) for j in joint_names(call, name)]
 
     def getJointNames(self, *args: Any) -> list[str]:  # noqa: N802
         return self.getBodyNames(*args)
