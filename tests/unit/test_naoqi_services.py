@@ -1148,6 +1148,10 @@ def test_motion_reflexes_stored_and_checked(s: SimSession) -> None:
         m.setFallManagerEnabled("no")
     with pytest.raises(NAOqiError, match=r"openHand: handName must be LHand or RHand"):
         m.openHand("LArm")
+    m.wbEnableEffectorControl("Head", True)
+    m.wbSetEffectorControl("Head", [0.0, 0.1, 0.2])
+    with pytest.raises(NAOqiError, match=r"wbSetEffectorControl: effectorName must be one of"):
+        m.wbSetEffectorControl("LLeg", [0.0, 0.1, 0.2])
     m.setAngles("LElbowRoll", 0.5, 0.1)  # positive: beyond the left elbow's range
     assert m.getAngles("LElbowRoll", True) == [pytest.approx(-0.0349066)]
 

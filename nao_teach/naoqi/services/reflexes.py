@@ -228,6 +228,20 @@ class MotionReflexes:
             "wbEnableEffectorOptimization", args, ("Head", "LArm", "RArm", "LLeg", "RLeg")
         )
 
+    def wbSetEffectorControl(self, *args: Any) -> None:  # noqa: N802
+        """``wbSetEffectorControl(effectorName, targetCoordinate)``: Head (``[wx, wy, wz]``
+        rad) or LArm/RArm (``[x, y, z]`` m, FRAME_ROBOT); checked, nothing moves (no limbs)."""
+        call = self._call("wbSetEffectorControl")  # type: ignore[attr-defined]
+        name, target = parse_args(
+            call, args, [("effectorName", "str"), ("targetCoordinate", "list")]
+        )
+        self._choice(call, "effectorName", name, ("Head", "LArm", "RArm"))
+        from nao_teach.checks import finite_vector  # noqa: PLC0415
+
+        if len(target) not in (3, 6):
+            raise NAOqiError(f"{call}: targetCoordinate must hold 3 (or 6) numbers, got {target!r}")
+        finite_vector(target, f"{call}: targetCoordinate", exc=NAOqiError)
+
     def _wb_effector(self, method: str, args: Any, known: tuple[str, ...]) -> None:
         call = self._call(method)  # type: ignore[attr-defined]
         name, _ = parse_args(call, args, [("effectorName", "str"), ("isEnabled", "bool")])
