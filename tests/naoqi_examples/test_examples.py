@@ -511,3 +511,9 @@ def test_v25_get_limits_of_the_body(still) -> None:
     assert table["LElbowRoll"][:2] == (-1.54462, -0.0349066)  # mirrored by RElbowRoll
     assert table["RElbowRoll"][:2] == (0.0349066, 1.54462)
     assert all(lo < hi and v > 0 and t > 0 for lo, hi, v, t in table.values())
+
+
+def test_v25_behavior_manager_has_no_behaviors(still) -> None:
+    out = run("v25_behavior_manager.py", still)
+    assert "Behaviors on the robot:\n[]\nRunning behaviors:\n[]" in out
+    assert out.count("Behavior not found.") == 2 and "Default behaviors:\n[]" in out

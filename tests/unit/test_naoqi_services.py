@@ -1226,3 +1226,10 @@ def test_tts_tags_are_not_said_and_animated_speech_drops_annotations(s: SimSessi
     assert said_in == pytest.approx(0.07 * len("Hello world"), abs=0.05)  # timed on the words
     with pytest.raises(NAOqiError, match=r"ALAnimatedSpeech.say: configuration must be a dict"):
         s.service("ALAnimatedSpeech").say("Hi", 3)
+
+
+def test_behavior_manager_has_none_and_refuses_to_run_one(s: SimSession) -> None:
+    bm = s.service("ALBehaviorManager")
+    assert bm.getInstalledBehaviors() == [] and not bm.isBehaviorInstalled("dance")
+    with pytest.raises(NAOqiError, match=r"runBehavior: behavior 'dance' is not installed"):
+        bm.runBehavior("dance")

@@ -26,6 +26,7 @@ from __future__ import annotations
 from .awareness import ALBasicAwareness
 from .backend import SensorRates, SimBackend
 from .base import Extractor, Service
+from .behaviors import ALBehaviorManager
 from .errors import NAOqiError, NoSuchMethod, copy_value, parse_args, to_plain
 from .events import Signal, Subscriber
 from .keys import (
@@ -83,6 +84,7 @@ __all__ = [
     "ALTracker",
     "ALFaceDetection",
     "ALRedBallDetection",
+    "ALBehaviorManager",
     "LIFE_STATES",
     "RobotProfile",
     "PROFILES",

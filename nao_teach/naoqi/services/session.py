@@ -7,6 +7,7 @@ from typing import Any
 from .awareness import ALBasicAwareness
 from .backend import SimBackend
 from .base import Service
+from .behaviors import ALBehaviorManager
 from .errors import NAOqiError
 from .events import ModuleCaller
 from .landmarks import ALLandMarkDetection
@@ -49,6 +50,7 @@ SERVICE_CLASSES: dict[str, type[Service]] = {
         ALTracker,
         ALFaceDetection,
         ALRedBallDetection,
+        ALBehaviorManager,
         NaoTeachSim,
     )
 }
