@@ -517,3 +517,10 @@ def test_v25_behavior_manager_has_no_behaviors(still) -> None:
     out = run("v25_behavior_manager.py", still)
     assert "Behaviors on the robot:\n[]\nRunning behaviors:\n[]" in out
     assert out.count("Behavior not found.") == 2 and "Default behaviors:\n[]" in out
+
+
+def test_v25_speech_recognition_hears_only_played_words(still) -> None:
+    out = run("v25_speech_recognition.py", still)
+    assert "volume 70 muted False" in out and "Speech recognition engine started" in out
+    assert "word [] heard []" in out  # the simulated robot hears nothing by itself
+    assert "heard [['yes', 0.62]]" in out and "OK asr []" in out

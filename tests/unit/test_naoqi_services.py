@@ -1233,3 +1233,16 @@ def test_behavior_manager_has_none_and_refuses_to_run_one(s: SimSession) -> None
     assert bm.getInstalledBehaviors() == [] and not bm.isBehaviorInstalled("dance")
     with pytest.raises(NAOqiError, match=r"runBehavior: behavior 'dance' is not installed"):
         bm.runBehavior("dance")
+
+
+def test_speech_recognition_keeps_its_settings_and_hears_nothing(s: SimSession) -> None:
+    asr, mem = s.service("ALSpeechRecognition"), s.service("ALMemory")
+    asr.setVocabulary(["yes", "no"], False)
+    asr.setParameter("Sensitivity", 0.3)
+    asr.subscribe("asr")
+    s.sleep(1.0)
+    assert mem.getData("WordRecognized") == [] and asr.getParameter("Sensitivity") == 0.3
+    with pytest.raises(NAOqiError, match=r"setVocabulary: vocabulary must be a list of words"):
+        asr.setVocabulary([], False)
+    with pytest.raises(NAOqiError, match=r"setOutputVolume: volume 120 outside \[0, 100\]"):
+        s.service("ALAudioDevice").setOutputVolume(120)

@@ -41,6 +41,7 @@ from .landmarks import ALLandMarkDetection
 from .laser import ALLaser
 from .leds import ALLeds
 from .life import LIFE_STATES, ALAutonomousLife
+from .listening import ALAudioDevice, ALSpeechRecognition
 from .memory import ALMemory
 from .motion import MOVE_CONFIG_KEYS, ALMotion
 from .naoteachsim import NaoTeachSim
@@ -85,6 +86,8 @@ __all__ = [
     "ALFaceDetection",
     "ALRedBallDetection",
     "ALBehaviorManager",
+    "ALSpeechRecognition",
+    "ALAudioDevice",
     "LIFE_STATES",
     "RobotProfile",
     "PROFILES",

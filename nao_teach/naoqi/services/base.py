@@ -185,7 +185,7 @@ class Extractor(Service):
     def _subs(self) -> set[str]:
         raise NotImplementedError
 
-    def _params(self) -> dict[str, list]:
+    def _subscriber_table(self) -> dict[str, list]:
         """subscriber -> [period ms, precision], kept beside the backend's subscriber set."""
         params = getattr(self, "_subscriber_params", None)
         if params is None:
@@ -211,7 +211,7 @@ class Extractor(Service):
         with self._b.lock:
             self._subs().add(name)
             self._b.invalidate(self.DEVICE)
-            self._params()  # makes the table
+            self._subscriber_table()  # makes the table
             self._subscriber_params[name] = rest or [self._device_period(), 1.0]
 
     def _check_period(self, call: str, period: int | None = None, precision: float = 1.0) -> None:
@@ -227,7 +227,7 @@ class Extractor(Service):
             self._subs().discard(name)
 
     def _known(self, call: str, name: str) -> list:
-        params = self._params()
+        params = self._subscriber_table()
         if name not in params:
             raise NAOqiError(f"{call}: {name!r} is not subscribed")
         return params[name]
@@ -264,19 +264,19 @@ class Extractor(Service):
         """The fastest period asked [ms] (the device's own while nobody is subscribed)."""
         parse_args(self._call("getCurrentPeriod"), args, [])
         with self._b.lock:
-            return min([p for p, _ in self._params().values()] or [self._device_period()])
+            return min([p for p, _ in self._subscriber_table().values()] or [self._device_period()])
 
     def getCurrentPrecision(self, *args: Any) -> float:  # noqa: N802
         """The finest precision asked (1.0 while nobody is subscribed)."""
         parse_args(self._call("getCurrentPrecision"), args, [])
         with self._b.lock:
-            return float(max([q for _, q in self._params().values()] or [1.0]))
+            return float(max([q for _, q in self._subscriber_table().values()] or [1.0]))
 
     def getSubscribersInfo(self, *args: Any) -> list:  # noqa: N802
         """``[[name, period ms, precision], ...]``."""
         parse_args(self._call("getSubscribersInfo"), args, [])
         with self._b.lock:
-            return [[n, int(p), float(q)] for n, (p, q) in self._params().items()]
+            return [[n, int(p), float(q)] for n, (p, q) in self._subscriber_table().items()]
 
     def getOutputNames(self, *args: Any) -> list[str]:  # noqa: N802
         """The ALMemory keys the extractor writes."""

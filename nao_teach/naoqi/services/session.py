@@ -14,6 +14,7 @@ from .landmarks import ALLandMarkDetection
 from .laser import ALLaser
 from .leds import ALLeds
 from .life import ALAutonomousLife
+from .listening import ALAudioDevice, ALSpeechRecognition
 from .memory import ALMemory
 from .motion import ALMotion
 from .naoteachsim import NaoTeachSim
@@ -51,6 +52,8 @@ SERVICE_CLASSES: dict[str, type[Service]] = {
         ALFaceDetection,
         ALRedBallDetection,
         ALBehaviorManager,
+        ALSpeechRecognition,
+        ALAudioDevice,
         NaoTeachSim,
     )
 }
