@@ -19,14 +19,14 @@ from typing import Any
 from .backend import SimBackend
 from .base import Extractor, Service
 from .errors import NAOqiError, parse_args
-from .speech import LANGUAGES
+from .speech import Languages
 
 __all__ = ["ALSpeechRecognition", "ALAudioDevice", "WORD_KEY"]
 
 WORD_KEY = "WordRecognized"
 
 
-class ALSpeechRecognition(Extractor):
+class ALSpeechRecognition(Languages, Extractor):
     """ALSpeechRecognition: vocabulary, language and parameters kept; hears nothing itself."""
 
     NAME = "ALSpeechRecognition"
@@ -37,7 +37,6 @@ class ALSpeechRecognition(Extractor):
     def __init__(self, backend: SimBackend) -> None:
         super().__init__(backend)
         self._subscribers: set[str] = set()
-        self._language = "English"
         self._vocabulary: list[str] = []
         self._spotting = False
         self._paused = False
@@ -47,21 +46,6 @@ class ALSpeechRecognition(Extractor):
 
     def _subs(self) -> set[str]:
         return self._subscribers
-
-    def setLanguage(self, *args: Any) -> None:  # noqa: N802 (NAOqi's names)
-        call = self._call("setLanguage")
-        (lang,) = parse_args(call, args, [("language", "str")])
-        if lang not in LANGUAGES:
-            raise NAOqiError(f"{call}: language {lang!r} not installed ({', '.join(LANGUAGES)})")
-        self._language = lang
-
-    def getLanguage(self, *args: Any) -> str:  # noqa: N802
-        parse_args(self._call("getLanguage"), args, [])
-        return self._language
-
-    def getAvailableLanguages(self, *args: Any) -> list[str]:  # noqa: N802
-        parse_args(self._call("getAvailableLanguages"), args, [])
-        return list(LANGUAGES)
 
     def setVocabulary(self, *args: Any) -> None:  # noqa: N802
         """``setVocabulary(vocabulary, enableWordSpotting)``: a list of words or phrases."""

@@ -11,6 +11,7 @@ from .base import Service
 from .errors import NAOqiError, parse_args
 
 __all__ = [
+    "Languages",
     "ALTextToSpeech",
     "ALAnimatedSpeech",
     "LANGUAGES",
@@ -23,7 +24,29 @@ __all__ = [
 LANGUAGES = ("English", "French", "Japanese", "Chinese", "Spanish", "German", "Italian")
 
 
-class ALTextToSpeech(Service):
+class Languages:
+    """``setLanguage``/``getLanguage``/``getAvailableLanguages`` of the audio modules
+    (ALTextToSpeech, ALSpeechRecognition): a mixin over their ``_call``; English at first."""
+
+    _language = "English"
+
+    def setLanguage(self, *args: Any) -> None:  # noqa: N802
+        call = self._call("setLanguage")  # type: ignore[attr-defined]
+        (lang,) = parse_args(call, args, [("language", "str")])
+        if lang not in LANGUAGES:
+            raise NAOqiError(f"{call}: language {lang!r} not installed ({', '.join(LANGUAGES)})")
+        self._language = lang
+
+    def getLanguage(self, *args: Any) -> str:  # noqa: N802
+        parse_args(self._call("getLanguage"), args, [])  # type: ignore[attr-defined]
+        return self._language
+
+    def getAvailableLanguages(self, *args: Any) -> list[str]:  # noqa: N802
+        parse_args(self._call("getAvailableLanguages"), args, [])  # type: ignore[attr-defined]
+        return list(LANGUAGES)
+
+
+class ALTextToSpeech(Languages, Service):
     """ALTextToSpeech (NAOqi 2.x API page, doc.aldebaran.com/2-8/naoqi/audio/altexttospeech-api).
 
     The simulator has no loudspeaker: ``say`` records the sentence (``getSaid()`` returns them,
@@ -36,7 +59,6 @@ class ALTextToSpeech(Service):
 
     def __init__(self, backend: SimBackend) -> None:
         super().__init__(backend)
-        self._language = "English"
         self._volume = 1.0
         self._params: dict[str, float] = {"speed": 100.0, "pitchShift": 1.0, "volume": 100.0}
 
@@ -74,21 +96,6 @@ class ALTextToSpeech(Service):
 
     def stopAll(self, *args: Any) -> None:  # noqa: N802
         parse_args(self._call("stopAll"), args, [])
-
-    def setLanguage(self, *args: Any) -> None:  # noqa: N802
-        call = self._call("setLanguage")
-        (lang,) = parse_args(call, args, [("language", "str")])
-        if lang not in LANGUAGES:
-            raise NAOqiError(f"{call}: language {lang!r} not installed ({', '.join(LANGUAGES)})")
-        self._language = lang
-
-    def getLanguage(self, *args: Any) -> str:  # noqa: N802
-        parse_args(self._call("getLanguage"), args, [])
-        return self._language
-
-    def getAvailableLanguages(self, *args: Any) -> list[str]:  # noqa: N802
-        parse_args(self._call("getAvailableLanguages"), args, [])
-        return list(LANGUAGES)
 
     def getSupportedLanguages(self, *args: Any) -> list[str]:  # noqa: N802
         return self.getAvailableLanguages(*args)
