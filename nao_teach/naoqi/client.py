@@ -471,8 +471,6 @@ class TcpSession:
                 raise NAOqiConnectionError(f"service({name!r}): lost {self.url}; {_CHECKLIST}")
             hint = {
                 "ALLaser": "; a NAO without the laser head has no ALLaser",
-                "ALBasicAwareness": "; NAOqi 1.14 has no ALBasicAwareness (a 2.x robot: "
-                "nao-teach serve --robot nao6)",
             }.get(name, "")
             raise NAOqiError(f"service({name!r}): not offered by {self.url} ({msg}){hint}")
         cls = _SimMemory if (name == "ALMemory" and self._fast_laser) else TcpService

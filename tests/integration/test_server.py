@@ -33,10 +33,7 @@ def test_services_are_registered(raw_client) -> None:
     # Every service of the in-process session (their list is checked against DESIGN §4 in
     # tests/unit/test_naoqi_services.py) is served over qi.
     names = {s["name"] for s in raw_client.services()}
-    two_x = {"ALBasicAwareness", "ALTracker"}  # NAOqi 2.x only; the default robot runs 1.14
-    served = set(SERVICE_NAMES) - two_x
-    assert len(served) >= 9 and served <= names, sorted(names)
-    assert not two_x & names
+    assert len(SERVICE_NAMES) >= 9 and set(SERVICE_NAMES) <= names, sorted(names)
 
 
 def test_laser_rows_honour_detecting_length_and_opening_angle(raw_client) -> None:

@@ -412,12 +412,10 @@ def test_v25_reflexes_before_a_walk_and_a_head_touch(server) -> None:
 
 
 @pytest.mark.parametrize("robot", ["nao6", "nao4"])
-def test_v25_basic_awareness_only_on_naoqi_2(robot, nao6, still) -> None:
+def test_v25_basic_awareness_on_every_profile(robot, nao6, still) -> None:
+    """A 2.x script runs against the default nao4 server too (the module is served there)."""
     out = run("v25_basic_awareness.py", nao6 if robot == "nao6" else still)
-    if robot == "nao4":  # NAOqi 1.14 has no ALBasicAwareness: ALProxy fails, as on the robot
-        assert out.strip() == "no ALBasicAwareness: True"
-        return
-    assert "version 2.8" in out
+    assert ("version 2.8" if robot == "nao6" else "version 1.14") in out
     assert "has setEnabled True has fooBar False" in out  # hasattr works on a proxy
     assert out.count("Running:True") == 2 and "Running:False" in out
     assert "Touch Stimulus:False" in out and "TrackingMode:BodyRotation" in out
@@ -479,7 +477,7 @@ def nao6_walker():
     yield from _serve("--robot", "nao6")
 
 
-def test_v25_tracker_walks_to_the_mark(nao6_walker, still) -> None:
+def test_v25_tracker_walks_to_the_mark(nao6_walker) -> None:
     out = run("v25_tracker_landmark.py", nao6_walker)
     assert "registered ['LandMark']" in out and "active True LandMark Move" in out
     assert "new target True again False" in out
@@ -488,16 +486,6 @@ def test_v25_tracker_walks_to_the_mark(nao6_walker, still) -> None:
     # setRelativePosition([-0.4, 0, 0, 0.05, 0.05, 0.1]): 0.4 m in front, within the threshold
     assert math.hypot(mx - rx, my - ry) == pytest.approx(0.4, abs=0.05 + 0.02)
     assert "OK tracker False []" in out
-    # NAOqi 1.14 has no ALTracker
-    import qi
-
-    s = qi.Session()
-    s.connect(still)
-    try:
-        with pytest.raises(RuntimeError, match="ALTracker"):
-            s.service("ALTracker")
-    finally:
-        s.close()
 
 
 def test_v25_get_limits_of_the_body(still) -> None:

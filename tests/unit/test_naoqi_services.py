@@ -67,9 +67,8 @@ def test_connect_sim_url_gives_a_session_with_all_services() -> None:
     ):
         assert name in s.services()
         assert s.service(name) is s.service(name)
-    # what the tcp server registers: every module but those of NAOqi 2.x (nao4 runs 1.14)
+    assert set(SERVICE_NAMES) == set(s.services())  # what the tcp server registers
     assert set(service_names(s.backend)) == set(s.services())
-    assert set(SERVICE_NAMES) - set(s.services()) == {"ALBasicAwareness", "ALTracker"}
     with pytest.raises(NAOqiError, match=r"service\('ALSegmentation3D'\): no such service"):
         s.service("ALSegmentation3D")
     s.close()
@@ -1123,8 +1122,7 @@ def test_leds_fade_rgb_forms_agree_and_time_passes(s: SimSession) -> None:
         leds.fadeListRGB("ChestLeds", [0xFF0000, 0x00FF00], [1.0, 0.5])
 
 
-def test_basic_awareness_only_on_naoqi_2_and_follows_life() -> None:
-    assert "ALBasicAwareness" not in SimSession("aisl_lab", robot="nao4").services()
+def test_basic_awareness_follows_life() -> None:
     s6 = SimSession("aisl_lab", seed=0, robot="nao6")
     ba, life = s6.service("ALBasicAwareness"), s6.service("ALAutonomousLife")
     assert ba.isEnabled() and ba.isRunning()

@@ -11,8 +11,9 @@ Lab scripts switch it off so that the head stays still while the laser or camera
 (``setEnabled(False)`` or ``pauseAwareness()``). The simulated robot sees no people: the module
 keeps its settings and moves nothing. A NAO runs it while ALAutonomousLife is ``solitary`` or
 ``interactive``; ``ALAutonomousLife.setState("disabled")`` stops it, as on a robot. NAOqi 1.14
-has no ALBasicAwareness, so the ``nao4`` profile does not offer it (``session.service`` fails
-as on a 1.14 robot).
+had neither module; like ALAutonomousLife, it is served on every robot profile, so that the 2.x
+documentation's scripts also run against the default ``nao4`` server (a module more, never a
+layout of another version).
 """
 
 from __future__ import annotations
@@ -37,8 +38,6 @@ class ALBasicAwareness(Service):
     """ALBasicAwareness: enabled/paused, engagement and tracking modes, stimuli (kept)."""
 
     NAME = "ALBasicAwareness"
-    #: the first NAOqi major version with the module
-    NAOQI_MAJOR = 2
 
     def __init__(self, backend: SimBackend) -> None:
         super().__init__(backend)

@@ -23,8 +23,6 @@ class Service:
     """Base of the simulated modules: ``NAME`` and the :class:`SimBackend` they talk to."""
 
     NAME = "?"
-    #: the first NAOqi major version that has the module (1: every profile)
-    NAOQI_MAJOR = 1
 
     def __init__(self, backend: SimBackend) -> None:
         self._b = backend

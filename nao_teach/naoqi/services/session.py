@@ -61,14 +61,8 @@ SERVICE_NAMES = tuple(SERVICE_CLASSES)
 
 
 def service_names(backend: SimBackend) -> list[str]:
-    """The services the backend's robot offers: ALLaser only with a laser head, a module of
-    NAOqi 2.x (``NAOQI_MAJOR = 2``, e.g. ALBasicAwareness) only on a 2.x profile."""
-    major = int(backend.profile.naoqi.split(".")[0])
-    return [
-        n
-        for n, cls in SERVICE_CLASSES.items()
-        if (n != "ALLaser" or backend.profile.laser_head) and cls.NAOQI_MAJOR <= major
-    ]
+    """The services the backend's robot offers (ALLaser only with a laser head)."""
+    return [n for n in SERVICE_CLASSES if n != "ALLaser" or backend.profile.laser_head]
 
 
 def make_services(backend: SimBackend) -> dict[str, Service]:

@@ -16,7 +16,9 @@ tracker subscribes ALLandMarkDetection while it tracks) with the documented rang
 its relative position from the mark (as ``moveTo`` does) whenever a new detection is farther
 than the thresholds; in "Head" and "WholeBody" modes nothing moves: the 2-D robot has no neck.
 The simulated world has no faces, red balls, people or sounds: those targets can be registered
-and tracked but are never found (``isTargetLost()`` stays True).
+and tracked but are never found (``isTargetLost()`` stays True). ALTracker came with NAOqi 2.x;
+like ALAutonomousLife it is served on every robot profile, so 2.x scripts run against the
+default ``nao4`` server too.
 """
 
 from __future__ import annotations
@@ -91,7 +93,6 @@ class ALTracker(Service):
     """ALTracker: NAOmark targets located from LandmarkDetected; Move mode walks to them."""
 
     NAME = "ALTracker"
-    NAOQI_MAJOR = 2
 
     def __init__(self, backend: SimBackend) -> None:
         super().__init__(backend)
