@@ -247,10 +247,27 @@ class Transform:
             raise TypeError(f"almath.Transform: expected 12 or 16 numbers, got {len(args)}")
         self._m = [float(v) for v in vals]
 
+    @staticmethod
+    def _cell(name: str) -> int | None:
+        """The index in the row-major 16 of ``r<row>_c<col>`` (rows 1-3, columns 1-4)."""
+        if len(name) == 5 and name[0] == "r" and name[2:4] == "_c" and name[1] in "123":
+            if name[4] in "1234":
+                return (int(name[1]) - 1) * 4 + int(name[4]) - 1
+        return None
+
     def __getattr__(self, name: str) -> float:
-        if len(name) == 5 and name[0] == "r" and name[2:4] == "_c":
-            return self._m[(int(name[1]) - 1) * 4 + int(name[4]) - 1]
-        raise AttributeError(name)
+        k = Transform._cell(name)
+        if k is None:
+            raise AttributeError(name)
+        return self._m[k]
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        # ``t.r1_c4 += 0.03`` moves the translation, as almath's attributes do
+        k = Transform._cell(name)
+        if k is None:
+            object.__setattr__(self, name, value)
+        else:
+            self._m[k] = float(value)
 
     def __mul__(self, other: Transform) -> Transform:
         a, b = self._m, other._m

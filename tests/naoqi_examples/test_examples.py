@@ -512,3 +512,18 @@ def test_v25_speech_recognition_hears_only_played_words(still) -> None:
     assert "volume 70 muted False" in out and "Speech recognition engine started" in out
     assert "word [] heard []" in out  # the simulated robot hears nothing by itself
     assert "heard [['yes', 0.62]]" in out and "OK asr []" in out
+
+
+def test_v25_cartesian_arm(server) -> None:
+    """The arms' effectors by forward kinematics of the stored joint angles (ros-naoqi's NAO V5
+    link offsets): arms stretched forward at 0 rad, the hand 0.2186 m ahead of the shoulder."""
+    out = run("v25_cartesian_arm.py", server)
+    x0, x1 = map(float, re.search(r"hand x (\S+) -> (\S+)", out).groups())
+    assert x1 == pytest.approx(x0 + 0.03, abs=1e-4)  # t.r1_c4 += 0.03 moved the copy
+    left = [float(v) for v in re.search(r"LArm at (\S+) (\S+) (\S+)", out).groups()]
+    right = [float(v) for v in re.search(r"RArm at (\S+) (\S+) (\S+)", out).groups()]
+    assert left[0] == pytest.approx(right[0]) and left[1] == pytest.approx(-right[1])
+    assert left[1] > 0.098  # beside the left shoulder (0.098 m) and its elbow offset
+    down = float(re.search(r"arm down z (\S+)", out).group(1))
+    assert down == pytest.approx(0.1 - (0.105 + 0.05595 + 0.05775), abs=2e-3)
+    assert "OK cartesian" in out

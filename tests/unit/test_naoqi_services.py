@@ -1244,3 +1244,23 @@ def test_speech_recognition_keeps_its_settings_and_hears_nothing(s: SimSession) 
         asr.setVocabulary([], False)
     with pytest.raises(NAOqiError, match=r"setOutputVolume: volume 120 outside \[0, 100\]"):
         s.service("ALAudioDevice").setOutputVolume(120)
+
+
+def test_arm_effector_by_forward_kinematics_and_its_transform(s: SimSession) -> None:
+    """Hand positions from the joint angles, checked against a hand-worked case and against
+    getTransform's matrix (the same pose, Rz(wz) Ry(wy) Rx(wx))."""
+    from nao_teach.naoqi import almath
+
+    m = s.service("ALMotion")
+    m.setAngles(["LShoulderPitch", "LShoulderRoll", "LElbowRoll"], [0.0, 0.5, -0.0349066], 0.1)
+    x, y, z, *_ = m.getPosition("LArm", 0, True)
+    # the upper arm (0.105 m, elbow 0.015 m to the left) turned 0.5 rad left by the shoulder
+    # roll, then forearm and hand (0.05595 + 0.05775 m) turned 0.0349066 rad back by the elbow
+    fore, a = 0.05595 + 0.05775, 0.5 - 0.0349066
+    assert x == pytest.approx(0.105 * math.cos(0.5) - 0.015 * math.sin(0.5) + fore * math.cos(a))
+    assert y == pytest.approx(
+        0.098 + 0.105 * math.sin(0.5) + 0.015 * math.cos(0.5) + fore * math.sin(a)
+    )
+    assert z == pytest.approx(0.1 - 0.01231, abs=1e-6)
+    back = almath.position6DFromTransform(almath.Transform(m.getTransform("LArm", 0, True)))
+    assert back.toVector() == pytest.approx(m.getPosition("LArm", 0, True), abs=1e-9)

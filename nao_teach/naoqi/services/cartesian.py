@@ -12,11 +12,12 @@ would take; nothing in the simulation moves (the nearest honest thing).
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from .errors import NAOqiError, parse_args
 
-__all__ = ["CartesianControl", "EFFECTORS"]
+__all__ = ["CartesianControl", "EFFECTORS", "arm_position6d"]
 
 #: the effectors of the Cartesian control (NAO)
 EFFECTORS = ("Head", "LArm", "RArm", "LLeg", "RLeg", "Torso")
@@ -129,3 +130,58 @@ class CartesianControl:
         """``setTransforms(effectorName, frame, transform, fractionMaxSpeed, axisMask)``:
         checked; returns at once."""
         self._set("setTransforms", args)
+
+
+# -- the arms' forward kinematics -------------------------------------------------------------
+
+#: the arm chain's offsets [m] in FRAME_TORSO (left arm; the right one mirrors y), from the NAO
+#: V5 model generated for ROS (ros-naoqi/nao_robot naoV50 urdf: the LShoulderPitch, LElbowYaw,
+#: LWristYaw and LHand joint origins, the last the hand effector ALMotion's "LArm" names)
+_SHOULDER = (0.0, 0.098, 0.1)
+_ELBOW = (0.105, 0.015, 0.0)
+_WRIST = (0.05595, 0.0, 0.0)
+_HAND = (0.05775, 0.0, -0.01231)
+
+
+def _rot(axis: str, a: float) -> list[list[float]]:
+    c, s = math.cos(a), math.sin(a)
+    if axis == "x":
+        return [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]
+    if axis == "y":
+        return [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]]
+    return [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
+
+
+def _mul(a: list[list[float]], b: list[list[float]]) -> list[list[float]]:
+    return [[sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+
+
+def _apply(r: list[list[float]], v: tuple[float, ...]) -> list[float]:
+    return [sum(r[i][k] * v[k] for k in range(3)) for i in range(3)]
+
+
+def arm_position6d(side: str, angles: dict[str, float]) -> list[float]:
+    """The hand effector of the ``side`` ("L" or "R") arm in FRAME_TORSO as a Position6D
+    ``[x, y, z, wx, wy, wz]`` [m, rad] (wx, wy, wz: R = Rz(wz) Ry(wy) Rx(wx)), from the joint
+    angles [rad]: shoulder pitch (y), shoulder roll (z), elbow yaw (x), elbow roll (z), wrist
+    yaw (x), the NAO chain's axes."""
+    sign = 1.0 if side == "L" else -1.0
+
+    def mirrored(v: tuple[float, float, float]) -> tuple[float, float, float]:
+        return (v[0], sign * v[1], v[2])
+
+    a = {k[1:]: angles[k] for k in angles if k.startswith(side)}
+    r = _mul(_rot("y", a["ShoulderPitch"]), _rot("z", a["ShoulderRoll"]))
+    p = list(mirrored(_SHOULDER))
+    for offset, joints in (
+        (_ELBOW, (("x", "ElbowYaw"), ("z", "ElbowRoll"))),
+        (_WRIST, (("x", "WristYaw"),)),
+        (_HAND, ()),
+    ):
+        p = [pi + di for pi, di in zip(p, _apply(r, mirrored(offset)), strict=True)]
+        for axis, joint in joints:
+            r = _mul(r, _rot(axis, a[joint]))
+    wy = -math.asin(max(-1.0, min(1.0, r[2][0])))
+    wx = math.atan2(r[2][1], r[2][2])
+    wz = math.atan2(r[1][0], r[0][0])
+    return [*p, wx, wy, wz]

@@ -24,7 +24,7 @@ from nao_teach.geometry import compose, inverse
 
 from .backend import SimBackend
 from .base import Service
-from .cartesian import CartesianControl
+from .cartesian import CartesianControl, arm_position6d
 from .errors import NAOqiError, parse_args
 from .gait import MOVE_CONFIG_KEYS, MOVE_CONFIG_TABLES, gait_config, gait_limits
 from .joints import CHAINS, JOINTS, LIMITS, clip_angle
@@ -316,37 +316,57 @@ class ALMotion(DeprecatedWalk, MotionReflexes, CartesianControl, Service):
         """``getPosition(name, frame, useSensors)`` -> Position6D ``[x, y, z, wx, wy, wz]``.
 
         Known parts: Torso, Head, CameraTop, CameraBottom (above R's origin at their standing
-        heights) and the legs' effectors LLeg, RLeg (the soles, on the floor FootSeparation
-        0.1 m apart, as :meth:`getFootSteps` places them); frames 0 = FRAME_TORSO,
-        1 = FRAME_WORLD (odometry), 2 = FRAME_ROBOT.
+        heights), the legs' effectors LLeg, RLeg (the soles, on the floor FootSeparation
+        0.1 m apart, as :meth:`getFootSteps` places them) and the arms' effectors LArm, RArm
+        (the hands, by forward kinematics of the joint angles ALMotion stores:
+        :func:`.cartesian.arm_position6d`); frames 0 = FRAME_TORSO, 1 = FRAME_WORLD
+        (odometry), 2 = FRAME_ROBOT.
         """
         call = self._call("getPosition")
         name, frame, _ = parse_args(
             call, args, [("name", "str"), ("space", "int"), ("useSensorValues", "bool")]
         )
-        if name not in _PART_HEIGHT and name not in _FEET:
-            known = ", ".join([*_PART_HEIGHT, *_FEET])
+        if name not in _PART_HEIGHT and name not in _FEET and name not in ("LArm", "RArm"):
+            known = ", ".join([*_PART_HEIGHT, *_FEET, "LArm", "RArm"])
             raise NAOqiError(f"{call}: unknown part {name!r} (known: {known})")
         if frame not in FRAMES:
             raise NAOqiError(
                 f"{call}: space must be 0 (TORSO), 1 (WORLD) or 2 (ROBOT), got {frame}"
             )
-        y, z = _FEET.get(name, (0.0, _PART_HEIGHT.get(name, 0.0)))
+        torso = _PART_HEIGHT["Torso"]
+        if name in ("LArm", "RArm"):
+            with self._b.lock:
+                angles = {j: clip_angle(j, v) for j, v in self._b.angles.items()}
+            x, y, z, wx, wy, wz = arm_position6d(name[0], angles)
+            z += torso  # FRAME_ROBOT from here on
+        else:
+            x, (y, z), wx, wy, wz = (
+                0.0,
+                _FEET.get(name, (0.0, _PART_HEIGHT.get(name, 0.0))),
+                0,
+                0,
+                0,
+            )
         if frame == 0:
-            return [0.0, y, z - _PART_HEIGHT["Torso"], 0.0, 0.0, 0.0]
+            return [x, y, z - torso, wx, wy, wz]
         if frame == 2:
-            return [0.0, y, z, 0.0, 0.0, 0.0]
+            return [x, y, z, wx, wy, wz]
         with self._b.lock:
             pose = self._b.nao.odometry()
-        x, y, th = (float(v) for v in compose(pose, [0.0, y, 0.0]))
-        return [x, y, z, 0.0, 0.0, th]
+        wxy = compose(pose, [x, y, wz])
+        return [float(wxy[0]), float(wxy[1]), z, wx, wy, float(wxy[2])]
 
     def getTransform(self, *args: Any) -> list[float]:  # noqa: N802
         """``getTransform(name, frame, useSensors)`` -> the 4x4 homogeneous matrix, row-major
-        (16 floats), of :meth:`getPosition`'s pose."""
-        x, y, z, _, _, th = self.getPosition(*args)
-        c, s = math.cos(th), math.sin(th)
-        return [c, -s, 0.0, x, s, c, 0.0, y, 0.0, 0.0, 1.0, z, 0.0, 0.0, 0.0, 1.0]
+        (16 floats), of :meth:`getPosition`'s pose (rotation Rz(wz) Ry(wy) Rx(wx))."""
+        x, y, z, wx, wy, wz = self.getPosition(*args)
+        (cx, sx), (cy, sy), (cz, sz) = ((math.cos(a), math.sin(a)) for a in (wx, wy, wz))
+        return [
+            *(cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx, x),
+            *(sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx, y),
+            *(-sy, cy * sx, cy * cx, z),
+            *(0.0, 0.0, 0.0, 1.0),
+        ]
 
     def getSummary(self, *args: Any) -> str:  # noqa: N802
         """A text summary of the robot's state (joints, stiffness, tasks), as NAOqi prints it."""
