@@ -42,6 +42,9 @@ except RuntimeError as e:
     print("no ALBasicAwareness:", "ALBasicAwareness" in str(e))
     sys.exit(0)
 print("version", bap.version())
+life = ALProxy("ALAutonomousLife", args.ip, args.port)
+if life.getState() == "disabled":  # BasicAwareness runs under Autonomous Life
+    life.setState("solitary")
 # 2.4 replaced startAwareness by setEnabled: probe which one the robot has
 print("has setEnabled", hasattr(bap, "setEnabled"), "has fooBar", hasattr(bap, "fooBar"))
 on(args, bap)
@@ -52,7 +55,6 @@ bap.resumeAwareness()
 bap.setEngagementMode("FullyEngaged")
 bap.setTrackingMode("BodyRotation")
 show(args, bap)
-life = ALProxy("ALAutonomousLife", args.ip, args.port)
 life.setState("disabled")
 print("life disabled, enabled:", bap.isEnabled())
 life.setState("solitary")
