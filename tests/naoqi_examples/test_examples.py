@@ -527,3 +527,13 @@ def test_v25_cartesian_arm(server) -> None:
     down = float(re.search(r"arm down z (\S+)", out).group(1))
     assert down == pytest.approx(0.1 - (0.105 + 0.05595 + 0.05775), abs=2e-3)
     assert "OK cartesian" in out
+
+
+def test_v25_foot_steps_move_the_body_between_the_last_feet(server) -> None:
+    """Each step is relative to the other foot: two 0.04 m steps put the feet 0.04 and 0.08 m
+    ahead, the body between them (0.06 m); a 0.14 m then a -0.1 m side step, 0.04 m left.
+    Odometry drifts as the walk does (a few per cent)."""
+    out = run("v25_foot_steps_speed.py", server)
+    assert float(re.search(r"moved (\S+)", out).group(1)) == pytest.approx(0.06, abs=0.01)
+    assert float(re.search(r"sidestep (\S+)", out).group(1)) == pytest.approx(0.04, abs=0.01)
+    assert "refused True" in out and "OK footsteps" in out

@@ -1264,3 +1264,14 @@ def test_arm_effector_by_forward_kinematics_and_its_transform(s: SimSession) -> 
     assert z == pytest.approx(0.1 - 0.01231, abs=1e-6)
     back = almath.position6DFromTransform(almath.Transform(m.getTransform("LArm", 0, True)))
     assert back.toVector() == pytest.approx(m.getPosition("LArm", 0, True), abs=1e-9)
+
+
+def test_foot_steps_are_relative_to_the_other_foot(s: SimSession) -> None:
+    m = s.service("ALMotion")
+    # a quarter turn on the left foot's step: the left foot lands 0.1 m left of the right one,
+    # turned pi/2; the body's heading is the mean of the feet's, pi/4
+    assert m._plan("t", ["LLeg"], [[0.0, 0.1, math.pi / 2]]) == pytest.approx(
+        [0.0, 0.0, math.pi / 4]
+    )
+    with pytest.raises(NAOqiError, match=r"setFootSteps: legName must be LLeg or RLeg"):
+        m.setFootSteps(["LArm"], [[0.0, 0.1, 0.0]], [0.6], False)

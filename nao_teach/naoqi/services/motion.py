@@ -26,6 +26,7 @@ from .backend import SimBackend
 from .base import Service
 from .cartesian import CartesianControl, arm_position6d
 from .errors import NAOqiError, parse_args
+from .footsteps import HALF_FEET, FootSteps
 from .gait import MOVE_CONFIG_KEYS, MOVE_CONFIG_TABLES, gait_config, gait_limits
 from .joints import CHAINS, JOINTS, LIMITS, clip_angle
 from .reflexes import MotionReflexes
@@ -36,8 +37,7 @@ __all__ = ["ALMotion", "MOVE_CONFIG_KEYS", "JOINTS", "CHAINS"]
 _GROUPS = {"Body": JOINTS, "JointActuators": JOINTS, "Joints": JOINTS, "Actuators": JOINTS}
 #: FRAME_TORSO, FRAME_WORLD, FRAME_ROBOT
 FRAMES = (0, 1, 2)
-#: half the 1.14 gait table's FootSeparation (0.1 m): each foot's offset from the robot frame
-_HALF_FEET = 0.05
+_HALF_FEET = HALF_FEET
 #: heights above the floor [m] of the parts getTransform/getPosition know (NAO standing)
 _PART_HEIGHT = {"Torso": 0.333, "Head": 0.459, "CameraTop": 0.5, "CameraBottom": 0.46}
 #: the legs' effectors (soles): (y, z) in FRAME_ROBOT [m]
@@ -77,7 +77,7 @@ def _values(call: str, what: str, v: Any, n: int) -> list[float]:
     return out  # type: ignore[return-value]
 
 
-class ALMotion(DeprecatedWalk, MotionReflexes, CartesianControl, Service):
+class ALMotion(DeprecatedWalk, MotionReflexes, CartesianControl, FootSteps, Service):
     """ALMotion: the walk (FRAME_ROBOT targets, m, rad, m/s), odometry, joints and stiffness."""
 
     NAME = "ALMotion"
