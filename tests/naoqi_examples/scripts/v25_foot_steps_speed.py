@@ -5,6 +5,7 @@
 almotion_setFootStepsWithSpeed.py and almotion_setFootSteps.py examples)."""
 import argparse
 
+import almath
 import qi
 
 
@@ -31,7 +32,8 @@ def main(session):
     motion_service.setFootStepsWithSpeed(legName, footSteps, fractionMaxSpeed, clearExisting)
     motion_service.waitUntilMoveIsFinished()
     after = motion_service.getRobotPosition(False)
-    print("moved %.3f" % (after[0] - start[0]))
+    move = almath.pose2DInverse(almath.Pose2D(start)) * almath.Pose2D(after)
+    print("moved %.3f" % move.x)
 
     # setFootSteps: a step to the left with the left foot, then the right one joins it
     legName  = ["LLeg", "RLeg"]
@@ -40,7 +42,8 @@ def main(session):
     motion_service.setFootSteps(legName, footSteps, timeList, clearExisting)
     motion_service.waitUntilMoveIsFinished()
     side = motion_service.getRobotPosition(False)
-    print("sidestep %.3f" % (side[1] - after[1]))
+    move = almath.pose2DInverse(almath.Pose2D(after)) * almath.Pose2D(side)
+    print("sidestep %.3f" % move.y)
 
     try:
         motion_service.setFootSteps(["LLeg"], [[0.0, 0.1, 0.0]], [0.6, 1.2], False)
