@@ -28,6 +28,7 @@ from urllib.parse import urlsplit
 import numpy as np
 
 from nao_teach.naoqi.services import LASER_KEY, NAOqiError, SimSession, to_plain
+from nao_teach.naoqi.services.errors import NoSuchMethod
 from nao_teach.naoqi.services.events import ModuleCaller
 from nao_teach.naoqi.services.profiles import profile
 
@@ -198,7 +199,7 @@ class TcpService:
             try:
                 remote = getattr(self._obj, method)
             except AttributeError:
-                raise NAOqiError(f"{self._name}.{method}: no such method") from None
+                raise NoSuchMethod(f"{self._name}.{method}: no such method") from None
             fn = self._wrap(method, remote)
             self._methods[method] = fn
         return fn
@@ -468,10 +469,10 @@ class TcpSession:
             msg = _clean_error(fut.error())
             if not self._session.isConnected():
                 raise NAOqiConnectionError(f"service({name!r}): lost {self.url}; {_CHECKLIST}")
-            raise NAOqiError(
-                f"service({name!r}): not offered by {self.url} ({msg}); a NAO without the laser "
-                f"head has no ALLaser"
-            )
+            hint = {
+                "ALLaser": "; a NAO without the laser head has no ALLaser",
+            }.get(name, "")
+            raise NAOqiError(f"service({name!r}): not offered by {self.url} ({msg}){hint}")
         cls = _SimMemory if (name == "ALMemory" and self._fast_laser) else TcpService
         svc = cls(self, name, fut.value())
         with self._lock:

@@ -241,6 +241,7 @@ def test_v25_joints_and_stiffness(still) -> None:
     cmd = [float(v) for v in re.search(r"Command angles: \[(.*)\]", out).group(1).split(",")]
     assert cmd == pytest.approx([math.radians(30), math.radians(15)], abs=1e-4)
     assert "head now [0.2, -0.2]" in out and "OK joints [0.0]" in out
+    assert "head yaw clipped 2.0857" in out  # 150 degrees is beyond HeadYaw's 119.5
 
 
 def test_v25_sonar_on_a_nao6(nao6) -> None:
@@ -370,3 +371,169 @@ def test_set_walk_target_velocity_over_plain_qi(server) -> None:
         assert unchangeable == [] and changeable == []
     finally:
         s.close()
+
+
+def _said(url: str) -> list[str]:
+    """What the simulated robot has said so far (ALTextToSpeech.getSaid, simulator only)."""
+    import qi
+
+    s = qi.Session()
+    s.connect(url)
+    try:
+        return list(s.service("ALTextToSpeech").getSaid())
+    finally:
+        s.close()
+
+
+def test_v28_leds_colours_groups_and_post(still) -> None:
+    out = run("v28_leds.py", still, positional=True)
+    assert "eyes red 1.00 green 0.00" in out  # fadeRGB(r, g, b): each LED takes its channel
+    assert "chest blue 1.00" in out and "foot green 1.00" in out  # 0x0000FF and "green"
+    assert "left ear [" + ", ".join(["0.25"] * 10) + "]" in out  # ten ear LEDs
+    assert "face off 0.0" in out and "my group [0.5, 0.5]" in out
+    assert "posted fade done green 1.00" in out
+    assert "ears lit 6.0" in out  # 0, 36, ..., 180 degrees: six of the ten LEDs
+    assert "groups True True 48" in out  # 2 eyes x 8 LEDs x 3 colours
+    assert "refused True" in out and "OK leds" in out
+    assert "Watch my eyes!" in _said(still)
+
+
+def test_v25_reflexes_before_a_walk_and_a_head_touch(server) -> None:
+    out = run("v25_reflexes_walk.py", server)
+    assert "fall manager True" in out
+    assert "move protection False arms True all False" in out  # All: every member on
+    assert "breath False idle False" in out
+    assert "distances 0.30 0.00" in out  # a negative tangential distance is 0 m
+    assert "cycle 10 ms" in out and "touch before 0.0" in out
+    assert "tasks while walking 1 legs free False" in out
+    assert "touched [1.0] walking False" in out  # the event reached the signal; stopMove
+    assert "hands 1.0 0.0" in out and "head yaw 0.30" in out  # joint keys follow ALMotion
+    assert "OK reflexes []" in out
+
+
+@pytest.mark.parametrize("robot", ["nao6", "nao4"])
+def test_v25_basic_awareness_on_every_profile(robot, nao6, still) -> None:
+    """A 2.x script runs against the default nao4 server too (the module is served there)."""
+    out = run("v25_basic_awareness.py", nao6 if robot == "nao6" else still)
+    assert ("version 2.8" if robot == "nao6" else "version 1.14") in out
+    assert "has setEnabled True has fooBar False" in out  # hasattr works on a proxy
+    assert out.count("Running:True") == 2 and "Running:False" in out
+    assert "Touch Stimulus:False" in out and "TrackingMode:BodyRotation" in out
+    assert "paused True running False" in out
+    assert "life disabled, enabled: False" in out and "life solitary, enabled: True" in out
+    assert "ability off, enabled: False False True" in out
+    assert "abilities on, enabled: True" in out
+    assert "refused True" in out and "OK awareness" in out
+
+
+def test_v25_system_battery_and_animated_speech(nao6) -> None:
+    out = run("v25_system_battery.py", nao6)
+    assert "robot nao naoqi 2.8.6.23" in out
+    assert "battery 100 %" in out and "battery key 1.00" in out
+    assert "body language 0 disabled" in out and "no ALSegmentation3D: True" in out
+    # the annotations are not said
+    assert "Hello, I am nao my battery is at 100 percent" in _said(nao6)
+
+
+def test_v114_extractor_periods_bottom_camera_and_bezier(still) -> None:
+    out = run("v114_extractors_camera.py", still, positional=True)
+    assert "landmark period 500 mine 500 precision 0.0" in out  # subscribe(name, 500, 0.0)
+    assert "updated [['Test_LandMark', 250, 0.0]]" in out
+    assert "outputs ['LandmarkDetected'] 20" in out  # ten echo keys per sonar
+    assert "sonar events ['SonarLeftDetected', 'SonarRightDetected'," in out
+    assert "after []" in out
+    assert "camera 1 active 1 size 320 240" in out and "fov 60.9 47.6" in out
+    assert "head ['0.25', '-0.40']" in out  # the timeline's last keys
+    assert out.count("No face detected") == 3 and "face seen" not in out
+    assert "micro ['MyMicroEvent'] 42" in out and "OK extractors" in out
+
+
+def test_v25_whole_body_kick(server) -> None:
+    """The documentation's wbKick example: the balancer calls, the right foot's transform in
+    FRAME_WORLD (0.05 m right of the robot), and a transformInterpolations that blocks."""
+    out = run("v25_wb_kick.py", server)
+    assert "not allowed on this robot" not in out
+    assert "path 3" in out and "kick blocked True" in out and "OK kick False" in out
+    fx, fy = map(float, re.search(r"foot (\S+) (\S+)", out).groups())
+    x, y, th = map(float, re.search(r"robot (\S+) (\S+) (\S+)", out).groups())
+    # the right sole is 0.05 m to the right of the robot frame, in FRAME_WORLD
+    assert fx == pytest.approx(x + 0.05 * math.sin(th), abs=2e-4)
+    assert fy == pytest.approx(y - 0.05 * math.cos(th), abs=2e-4)
+
+
+def test_v114_camera_select_and_parameters(still) -> None:
+    out = run("v114_camera_select.py", still, positional=True)
+    assert "top 0 320 240" in out and "after select 1 param 1" in out  # setParam(18, 1)
+    assert "auto exposure 1" in out and "manual exposure 0 200" in out
+    assert "resolution 640 480 2" in out  # kCameraResolutionID acts as setResolution
+    assert "default 1" in out and "refused True" in out
+    assert "subscribers ['eyes', 'eyes_1']" in out and "after cleanup []" in out
+    assert "OK camera select" in out
+
+
+@pytest.fixture(scope="module")
+def nao6_walker():
+    """A NAO6 for the tracker's walk (it ends where the walk leaves it)."""
+    yield from _serve("--robot", "nao6")
+
+
+def test_v25_tracker_walks_to_the_mark(nao6_walker) -> None:
+    out = run("v25_tracker_landmark.py", nao6_walker)
+    assert "registered ['LandMark']" in out and "active True LandMark Move" in out
+    assert "new target True again False" in out
+    mx, my = map(float, re.search(r"mark in world frame (\S+) (\S+)", out).groups())
+    rx, ry = map(float, re.search(r"robot at (\S+) (\S+)", out).groups())
+    # setRelativePosition([-0.4, 0, 0, 0.05, 0.05, 0.1]): 0.4 m in front, within the threshold
+    assert math.hypot(mx - rx, my - ry) == pytest.approx(0.4, abs=0.05 + 0.02)
+    assert "OK tracker False []" in out
+
+
+def test_v25_get_limits_of_the_body(still) -> None:
+    out = run("v25_get_limits.py", still)
+    rows = re.findall(
+        r"(\w+):\nminAngle (\S+) maxAngle (\S+) maxVelocity (\S+) maxTorque (\S+)", out
+    )
+    assert len(rows) == 26  # NAO H25 with hands
+    table = {r[0]: tuple(map(float, r[1:])) for r in rows}
+    assert table["HeadYaw"] == (-2.08567, 2.08567, 8.26797, 1.547)
+    assert table["LElbowRoll"][:2] == (-1.54462, -0.0349066)  # mirrored by RElbowRoll
+    assert table["RElbowRoll"][:2] == (0.0349066, 1.54462)
+    assert all(lo < hi and v > 0 and t > 0 for lo, hi, v, t in table.values())
+
+
+def test_v25_behavior_manager_has_no_behaviors(still) -> None:
+    out = run("v25_behavior_manager.py", still)
+    assert "Behaviors on the robot:\n[]\nRunning behaviors:\n[]" in out
+    assert out.count("Behavior not found.") == 2 and "Default behaviors:\n[]" in out
+
+
+def test_v25_speech_recognition_hears_only_played_words(still) -> None:
+    out = run("v25_speech_recognition.py", still)
+    assert "volume 70 muted False" in out and "Speech recognition engine started" in out
+    assert "word [] heard []" in out  # the simulated robot hears nothing by itself
+    assert "heard [['yes', 0.62]]" in out and "OK asr []" in out
+
+
+def test_v25_cartesian_arm(server) -> None:
+    """The arms' effectors by forward kinematics of the stored joint angles (ros-naoqi's NAO V5
+    link offsets): arms stretched forward at 0 rad, the hand 0.2186 m ahead of the shoulder."""
+    out = run("v25_cartesian_arm.py", server)
+    x0, x1 = map(float, re.search(r"hand x (\S+) -> (\S+)", out).groups())
+    assert x1 == pytest.approx(x0 + 0.03, abs=1e-4)  # t.r1_c4 += 0.03 moved the copy
+    left = [float(v) for v in re.search(r"LArm at (\S+) (\S+) (\S+)", out).groups()]
+    right = [float(v) for v in re.search(r"RArm at (\S+) (\S+) (\S+)", out).groups()]
+    assert left[0] == pytest.approx(right[0]) and left[1] == pytest.approx(-right[1])
+    assert left[1] > 0.098  # beside the left shoulder (0.098 m) and its elbow offset
+    down = float(re.search(r"arm down z (\S+)", out).group(1))
+    assert down == pytest.approx(0.1 - (0.105 + 0.05595 + 0.05775), abs=2e-3)
+    assert "OK cartesian" in out
+
+
+def test_v25_foot_steps_move_the_body_between_the_last_feet(server) -> None:
+    """Each step is relative to the other foot: two 0.04 m steps put the feet 0.04 and 0.08 m
+    ahead, the body between them (0.06 m); a 0.14 m then a -0.1 m side step, 0.04 m left.
+    Odometry drifts as the walk does (a few per cent)."""
+    out = run("v25_foot_steps_speed.py", server)
+    assert float(re.search(r"moved (\S+)", out).group(1)) == pytest.approx(0.06, abs=0.01)
+    assert float(re.search(r"sidestep (\S+)", out).group(1)) == pytest.approx(0.04, abs=0.01)
+    assert "refused True" in out and "OK footsteps" in out

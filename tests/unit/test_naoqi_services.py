@@ -19,6 +19,7 @@ from nao_teach.naoqi.services import (
     NAOqiError,
     SimBackend,
     SimSession,
+    service_names,
     to_plain,
 )
 from nao_teach.sim import sensors
@@ -67,8 +68,9 @@ def test_connect_sim_url_gives_a_session_with_all_services() -> None:
         assert name in s.services()
         assert s.service(name) is s.service(name)
     assert set(SERVICE_NAMES) == set(s.services())  # what the tcp server registers
-    with pytest.raises(NAOqiError, match=r"service\('ALFaceDetection'\): no such service"):
-        s.service("ALFaceDetection")
+    assert set(service_names(s.backend)) == set(s.services())
+    with pytest.raises(NAOqiError, match=r"service\('ALSegmentation3D'\): no such service"):
+        s.service("ALSegmentation3D")
     s.close()
     with pytest.raises(NAOqiError, match="closed"):
         s.service("ALMotion")
@@ -1097,3 +1099,179 @@ def test_deprecated_walk_calls_on_1_14_only() -> None:
     with pytest.raises(NAOqiError, match=r"walkTo: not in NAOqi 2.8.* use ALMotion.moveTo"):
         new.walkTo(0.2, 0.0, 0.0)
     assert new.getRobotPosition(False)[0] == pytest.approx(0.3)  # nothing moved
+
+
+# ------------------------------------------------ LEDs, awareness, system, reflexes, extractors
+
+
+def test_leds_fade_rgb_forms_agree_and_time_passes(s: SimSession) -> None:
+    leds, mem = s.service("ALLeds"), s.service("ALMemory")
+    t0 = s.time()
+    leds.fadeRGB("FaceLeds", 0x336699, 0.5)
+    assert s.time() - t0 == pytest.approx(0.5, abs=0.05)  # a fade blocks for its duration
+    by_int = leds.getIntensity("FaceLeds")
+    leds.fadeRGB("FaceLeds", 0x33 / 255, 0x66 / 255, 0x99 / 255, 0.0)
+    assert leds.getIntensity("FaceLeds") == pytest.approx(by_int, abs=1e-12)
+    key = "Device/SubDeviceList/Face/Led/Blue/Right/45Deg/Actuator/Value"
+    assert mem.getData(key) == pytest.approx(0x99 / 255)  # one home: ALMemory's device key
+    with pytest.raises(NAOqiError, match=r"ALLeds.fadeRGB: unknown colour 'purple'"):
+        leds.fadeRGB("FaceLeds", "purple", 0.1)
+    with pytest.raises(NAOqiError, match=r"ALLeds.setIntensity: intensity 1.5 outside \[0, 1\]"):
+        leds.setIntensity("ChestLeds", 1.5)
+    with pytest.raises(NAOqiError, match=r"ALLeds.fadeListRGB: timeList must increase"):
+        leds.fadeListRGB("ChestLeds", [0xFF0000, 0x00FF00], [1.0, 0.5])
+
+
+def test_basic_awareness_follows_life() -> None:
+    s6 = SimSession("aisl_lab", seed=0, robot="nao6")
+    ba, life = s6.service("ALBasicAwareness"), s6.service("ALAutonomousLife")
+    assert ba.isEnabled() and ba.isRunning()
+    life.setState("disabled")
+    assert not ba.isEnabled()
+    life.setState("interactive")
+    life.setAutonomousAbilityEnabled("BasicAwareness", False)
+    assert not ba.isEnabled() and life.getAutonomousAbilityEnabled("AutonomousBlinking")
+    with pytest.raises(NAOqiError, match=r"setEngagementMode: modeName must be one of"):
+        ba.setEngagementMode("Engaged")
+
+
+def test_motion_reflexes_stored_and_checked(s: SimSession) -> None:
+    m = s.service("ALMotion")
+    assert m.getExternalCollisionProtectionEnabled("All")
+    m.setExternalCollisionProtectionEnabled("Arms", False)
+    assert m.getExternalCollisionProtectionEnabled("Move")
+    assert not m.getExternalCollisionProtectionEnabled("LArm")
+    assert not m.getExternalCollisionProtectionEnabled("All")
+    with pytest.raises(NAOqiError, match=r"setFallManagerEnabled: argument 'enable' must be"):
+        m.setFallManagerEnabled("no")
+    with pytest.raises(NAOqiError, match=r"openHand: handName must be LHand or RHand"):
+        m.openHand("LArm")
+    m.wbEnableEffectorControl("Head", True)
+    m.wbSetEffectorControl("Head", [0.0, 0.1, 0.2])
+    with pytest.raises(NAOqiError, match=r"wbSetEffectorControl: effectorName must be one of"):
+        m.wbSetEffectorControl("LLeg", [0.0, 0.1, 0.2])
+    m.setAngles("LElbowRoll", 0.5, 0.1)  # positive: beyond the left elbow's range
+    assert m.getAngles("LElbowRoll", True) == [pytest.approx(-0.0349066)]
+
+
+def test_extractor_periods_and_subscribers(s: SimSession) -> None:
+    lm = s.service("ALLandMarkDetection")
+    lm.subscribe("a", 500, 0.5)
+    lm.subscribe("b", 300, 0.1)
+    assert lm.getCurrentPeriod() == 300 and lm.getCurrentPrecision() == 0.5
+    lm.updatePeriod("a", 100)
+    assert lm.getCurrentPeriod() == 100 and lm.getMyPeriod("b") == 300
+    lm.unsubscribe("a")
+    assert lm.getSubscribersInfo() == [["b", 300, 0.1]]
+    with pytest.raises(NAOqiError, match=r"updatePeriod: 'a' is not subscribed"):
+        lm.updatePeriod("a", 100)
+    with pytest.raises(NAOqiError, match=r"subscribe: argument 'period' must be > 0 ms"):
+        lm.subscribe("c", 0, 1.0)
+
+
+def test_system_battery_and_joint_keys(s: SimSession) -> None:
+    mem = s.service("ALMemory")
+    assert s.service("ALBattery").getBatteryCharge() == 100
+    assert s.service("ALSystem").systemVersion() == s.backend.profile.naoqi
+    s.service("ALMotion").setStiffnesses("HeadYaw", 0.5)
+    assert mem.getData("Device/SubDeviceList/HeadYaw/Stiffness/Actuator/Value") == 0.5
+    assert "Device/SubDeviceList/HeadYaw/Position/Sensor/Value" in mem.getDataList("HeadYaw")
+    s.service("ALSystem").reboot()
+    assert not s.service("ALMotion").robotIsWakeUp()  # the simulation rests instead
+
+
+def test_tracker_locates_the_mark_where_the_scenario_has_it() -> None:
+    """getTargetPosition from LandmarkDetected and the documented range: the mark's face, 0.06 m
+    (its radius) in front of the landmark's centre (1.5, 0.5) as seen from the start."""
+    s6 = SimSession("aisl_lab", seed=0, robot="nao6")
+    tr = s6.service("ALTracker")
+    with pytest.raises(NAOqiError, match=r"registerTarget: LandMark needs \[size_m, \[markID"):
+        tr.registerTarget("LandMark", 0.12)
+    tr.registerTarget("LandMark", [0.12, [1]])
+    assert tr.getTargetPosition(1) == []  # not tracked yet
+    tr.track("LandMark")
+    s6.sleep(0.5)
+    assert not tr.isTargetLost()
+    x, y, z = tr.getTargetPosition(1)
+    ray = math.atan2(0.5, 1.5 - 0.3)
+    face = (1.5 - 0.06 * math.cos(ray), 0.5 - 0.06 * math.sin(ray))
+    assert math.dist((x, y), face) < 0.05
+    assert tr.getTargetPosition(2)[0] == pytest.approx(x - 0.3, abs=1e-9)  # robot at (0.3, 0, 0)
+    assert tr.getTargetPosition(0)[2] == pytest.approx(z - 0.333, abs=1e-9)
+    tr.stopTracker()
+    assert not tr.isActive()
+
+
+def test_face_and_red_ball_detection_run_and_see_nothing(s: SimSession) -> None:
+    mem, faces = s.service("ALMemory"), s.service("ALFaceDetection")
+    faces.subscribe("f", 500, 0.0)
+    s.service("ALRedBallDetection").subscribe("b")
+    s.sleep(1.0)
+    assert mem.getData("FaceDetected") == [] and mem.getData("redBallDetected") == []
+    assert mem.getEventHistory("FaceDetected") == []  # never raised: nothing is seen
+    assert faces.getSubscribersInfo() == [["f", 500, 0.0]]
+    assert faces.learnFace("Ada") is False and faces.getLearnedFacesList() == []
+    assert mem.getExtractorEvent("ALRedBallDetection") == ["redBallDetected"]
+
+
+def test_tts_tags_are_not_said_and_animated_speech_drops_annotations(s: SimSession) -> None:
+    tts = s.service("ALTextToSpeech")
+    t0 = s.time()
+    tts.say("\\rspd=80\\ Hello \\pau=500\\ world")
+    said_in = s.time() - t0
+    s.service("ALAnimatedSpeech").say("^start(animations/Stand/Gestures/Hey_1) Hello world")
+    assert tts.getSaid()[-2:] == ["Hello world", "Hello world"]
+    assert said_in == pytest.approx(0.07 * len("Hello world"), abs=0.05)  # timed on the words
+    with pytest.raises(NAOqiError, match=r"ALAnimatedSpeech.say: configuration must be a dict"):
+        s.service("ALAnimatedSpeech").say("Hi", 3)
+
+
+def test_behavior_manager_has_none_and_refuses_to_run_one(s: SimSession) -> None:
+    bm = s.service("ALBehaviorManager")
+    assert bm.getInstalledBehaviors() == [] and not bm.isBehaviorInstalled("dance")
+    with pytest.raises(NAOqiError, match=r"runBehavior: behavior 'dance' is not installed"):
+        bm.runBehavior("dance")
+
+
+def test_speech_recognition_keeps_its_settings_and_hears_nothing(s: SimSession) -> None:
+    asr, mem = s.service("ALSpeechRecognition"), s.service("ALMemory")
+    asr.setVocabulary(["yes", "no"], False)
+    asr.setParameter("Sensitivity", 0.3)
+    asr.subscribe("asr")
+    s.sleep(1.0)
+    assert mem.getData("WordRecognized") == [] and asr.getParameter("Sensitivity") == 0.3
+    with pytest.raises(NAOqiError, match=r"setVocabulary: vocabulary must be a list of words"):
+        asr.setVocabulary([], False)
+    with pytest.raises(NAOqiError, match=r"setOutputVolume: volume 120 outside \[0, 100\]"):
+        s.service("ALAudioDevice").setOutputVolume(120)
+
+
+def test_arm_effector_by_forward_kinematics_and_its_transform(s: SimSession) -> None:
+    """Hand positions from the joint angles, checked against a hand-worked case and against
+    getTransform's matrix (the same pose, Rz(wz) Ry(wy) Rx(wx))."""
+    from nao_teach.naoqi import almath
+
+    m = s.service("ALMotion")
+    m.setAngles(["LShoulderPitch", "LShoulderRoll", "LElbowRoll"], [0.0, 0.5, -0.0349066], 0.1)
+    x, y, z, *_ = m.getPosition("LArm", 0, True)
+    # the upper arm (0.105 m, elbow 0.015 m to the left) turned 0.5 rad left by the shoulder
+    # roll, then forearm and hand (0.05595 + 0.05775 m) turned 0.0349066 rad back by the elbow
+    fore, a = 0.05595 + 0.05775, 0.5 - 0.0349066
+    assert x == pytest.approx(0.105 * math.cos(0.5) - 0.015 * math.sin(0.5) + fore * math.cos(a))
+    assert y == pytest.approx(
+        0.098 + 0.105 * math.sin(0.5) + 0.015 * math.cos(0.5) + fore * math.sin(a)
+    )
+    assert z == pytest.approx(0.1 - 0.01231, abs=1e-6)
+    back = almath.position6DFromTransform(almath.Transform(m.getTransform("LArm", 0, True)))
+    assert back.toVector() == pytest.approx(m.getPosition("LArm", 0, True), abs=1e-9)
+
+
+def test_foot_steps_are_relative_to_the_other_foot(s: SimSession) -> None:
+    m = s.service("ALMotion")
+    # a quarter turn on the left foot's step: the left foot lands 0.1 m left of the right one,
+    # turned pi/2; the body's heading is the mean of the feet's, pi/4
+    assert m._plan("t", ["LLeg"], [[0.0, 0.1, math.pi / 2]]) == pytest.approx(
+        [0.0, 0.0, math.pi / 4]
+    )
+    with pytest.raises(NAOqiError, match=r"setFootSteps: legName must be LLeg or RLeg"):
+        m.setFootSteps(["LArm"], [[0.0, 0.1, 0.0]], [0.6], False)

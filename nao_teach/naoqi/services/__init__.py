@@ -23,9 +23,11 @@ Example
 
 from __future__ import annotations
 
+from .awareness import ALBasicAwareness
 from .backend import SensorRates, SimBackend
 from .base import Extractor, Service
-from .errors import NAOqiError, copy_value, parse_args, to_plain
+from .behaviors import ALBehaviorManager
+from .errors import NAOqiError, NoSuchMethod, copy_value, parse_args, to_plain
 from .events import Signal, Subscriber
 from .keys import (
     DEVICE_KEYS,
@@ -37,7 +39,9 @@ from .keys import (
 )
 from .landmarks import ALLandMarkDetection
 from .laser import ALLaser
+from .leds import ALLeds
 from .life import LIFE_STATES, ALAutonomousLife
+from .listening import ALAudioDevice, ALSpeechRecognition
 from .memory import ALMemory
 from .motion import MOVE_CONFIG_KEYS, ALMotion
 from .naoteachsim import NaoTeachSim
@@ -46,11 +50,15 @@ from .posture import POSTURES, ALRobotPosture
 from .profiles import DEFAULT_ROBOT, PROFILES, RobotProfile
 from .session import SERVICE_CLASSES, SERVICE_NAMES, SimSession, make_services, service_names
 from .sonar import ALSonar
-from .speech import ALTextToSpeech
+from .speech import ALAnimatedSpeech, ALTextToSpeech
+from .system import ALBattery, ALSystem
+from .tracker import ALTracker
 from .video import COLORSPACES, RESOLUTIONS, ALVideoDevice
+from .vision_extractors import ALFaceDetection, ALRedBallDetection
 
 __all__ = [
     "NAOqiError",
+    "NoSuchMethod",
     "Signal",
     "Subscriber",
     "SensorRates",
@@ -69,6 +77,17 @@ __all__ = [
     "NaoTeachSim",
     "ALTextToSpeech",
     "ALAutonomousLife",
+    "ALAnimatedSpeech",
+    "ALBasicAwareness",
+    "ALLeds",
+    "ALSystem",
+    "ALBattery",
+    "ALTracker",
+    "ALFaceDetection",
+    "ALRedBallDetection",
+    "ALBehaviorManager",
+    "ALSpeechRecognition",
+    "ALAudioDevice",
     "LIFE_STATES",
     "RobotProfile",
     "PROFILES",

@@ -24,9 +24,12 @@ from nao_teach.geometry import compose, inverse
 
 from .backend import SimBackend
 from .base import Service
+from .cartesian import CartesianControl, arm_position6d
 from .errors import NAOqiError, parse_args
+from .footsteps import HALF_FEET, FootSteps
 from .gait import MOVE_CONFIG_KEYS, MOVE_CONFIG_TABLES, gait_config, gait_limits
-from .joints import CHAINS, JOINTS
+from .joints import CHAINS, JOINTS, LIMITS, clip_angle
+from .reflexes import MotionReflexes
 from .walk114 import DeprecatedWalk
 
 __all__ = ["ALMotion", "MOVE_CONFIG_KEYS", "JOINTS", "CHAINS"]
@@ -34,10 +37,11 @@ __all__ = ["ALMotion", "MOVE_CONFIG_KEYS", "JOINTS", "CHAINS"]
 _GROUPS = {"Body": JOINTS, "JointActuators": JOINTS, "Joints": JOINTS, "Actuators": JOINTS}
 #: FRAME_TORSO, FRAME_WORLD, FRAME_ROBOT
 FRAMES = (0, 1, 2)
+_HALF_FEET = HALF_FEET
 #: heights above the floor [m] of the parts getTransform/getPosition know (NAO standing)
-#: half the 1.14 gait table's FootSeparation (0.1 m): each foot's offset from the robot frame
-_HALF_FEET = 0.05
 _PART_HEIGHT = {"Torso": 0.333, "Head": 0.459, "CameraTop": 0.5, "CameraBottom": 0.46}
+#: the legs' effectors (soles): (y, z) in FRAME_ROBOT [m]
+_FEET = {"LLeg": (_HALF_FEET, 0.0), "RLeg": (-_HALF_FEET, 0.0)}
 
 
 def joint_names(call: str, names: Any) -> tuple[str, ...]:
@@ -73,7 +77,7 @@ def _values(call: str, what: str, v: Any, n: int) -> list[float]:
     return out  # type: ignore[return-value]
 
 
-class ALMotion(DeprecatedWalk, Service):
+class ALMotion(DeprecatedWalk, MotionReflexes, CartesianControl, FootSteps, Service):
     """ALMotion: the walk (FRAME_ROBOT targets, m, rad, m/s), odometry, joints and stiffness."""
 
     NAME = "ALMotion"
@@ -311,35 +315,58 @@ class ALMotion(DeprecatedWalk, Service):
     def getPosition(self, *args: Any) -> list[float]:  # noqa: N802
         """``getPosition(name, frame, useSensors)`` -> Position6D ``[x, y, z, wx, wy, wz]``.
 
-        Known parts: Torso, Head, CameraTop, CameraBottom; frames 0 = FRAME_TORSO,
-        1 = FRAME_WORLD (odometry), 2 = FRAME_ROBOT. The 2-D robot's parts sit above R's
-        origin at their standing heights.
+        Known parts: Torso, Head, CameraTop, CameraBottom (above R's origin at their standing
+        heights), the legs' effectors LLeg, RLeg (the soles, on the floor FootSeparation
+        0.1 m apart, as :meth:`getFootSteps` places them) and the arms' effectors LArm, RArm
+        (the hands, by forward kinematics of the joint angles ALMotion stores:
+        :func:`.cartesian.arm_position6d`); frames 0 = FRAME_TORSO, 1 = FRAME_WORLD
+        (odometry), 2 = FRAME_ROBOT.
         """
         call = self._call("getPosition")
         name, frame, _ = parse_args(
             call, args, [("name", "str"), ("space", "int"), ("useSensorValues", "bool")]
         )
-        if name not in _PART_HEIGHT:
-            raise NAOqiError(f"{call}: unknown part {name!r} (known: {', '.join(_PART_HEIGHT)})")
+        if name not in _PART_HEIGHT and name not in _FEET and name not in ("LArm", "RArm"):
+            known = ", ".join([*_PART_HEIGHT, *_FEET, "LArm", "RArm"])
+            raise NAOqiError(f"{call}: unknown part {name!r} (known: {known})")
         if frame not in FRAMES:
             raise NAOqiError(
                 f"{call}: space must be 0 (TORSO), 1 (WORLD) or 2 (ROBOT), got {frame}"
             )
-        z = _PART_HEIGHT[name]
+        torso = _PART_HEIGHT["Torso"]
+        if name in ("LArm", "RArm"):
+            with self._b.lock:
+                angles = {j: clip_angle(j, v) for j, v in self._b.angles.items()}
+            x, y, z, wx, wy, wz = arm_position6d(name[0], angles)
+            z += torso  # FRAME_ROBOT from here on
+        else:
+            x, (y, z), wx, wy, wz = (
+                0.0,
+                _FEET.get(name, (0.0, _PART_HEIGHT.get(name, 0.0))),
+                0,
+                0,
+                0,
+            )
         if frame == 0:
-            return [0.0, 0.0, z - _PART_HEIGHT["Torso"], 0.0, 0.0, 0.0]
+            return [x, y, z - torso, wx, wy, wz]
         if frame == 2:
-            return [0.0, 0.0, z, 0.0, 0.0, 0.0]
+            return [x, y, z, wx, wy, wz]
         with self._b.lock:
-            x, y, th = (float(v) for v in self._b.nao.odometry())
-        return [x, y, z, 0.0, 0.0, th]
+            pose = self._b.nao.odometry()
+        wxy = compose(pose, [x, y, wz])
+        return [float(wxy[0]), float(wxy[1]), z, wx, wy, float(wxy[2])]
 
     def getTransform(self, *args: Any) -> list[float]:  # noqa: N802
         """``getTransform(name, frame, useSensors)`` -> the 4x4 homogeneous matrix, row-major
-        (16 floats), of :meth:`getPosition`'s pose."""
-        x, y, z, _, _, th = self.getPosition(*args)
-        c, s = math.cos(th), math.sin(th)
-        return [c, -s, 0.0, x, s, c, 0.0, y, 0.0, 0.0, 1.0, z, 0.0, 0.0, 0.0, 1.0]
+        (16 floats), of :meth:`getPosition`'s pose (rotation Rz(wz) Ry(wy) Rx(wx))."""
+        x, y, z, wx, wy, wz = self.getPosition(*args)
+        (cx, sx), (cy, sy), (cz, sz) = ((math.cos(a), math.sin(a)) for a in (wx, wy, wz))
+        return [
+            *(cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx, x),
+            *(sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx, y),
+            *(-sy, cy * sx, cy * cx, z),
+            *(0.0, 0.0, 0.0, 1.0),
+        ]
 
     def getSummary(self, *args: Any) -> str:  # noqa: N802
         """A text summary of the robot's state (joints, stiffness, tasks), as NAOqi prints it."""
@@ -364,6 +391,13 @@ class ALMotion(DeprecatedWalk, Service):
         (name,) = parse_args(self._call("getBodyNames"), args, [("name", "str")])
         return list(joint_names(self._call("getBodyNames"), name))
 
+    def getLimits(self, *args: Any) -> list[list[float]]:  # noqa: N802
+        """``getLimits(name)`` -> ``[[minAngle, maxAngle, maxVelocity, maxTorque], ...]`` per joint
+        of a joint, chain or "Body" [rad, rad, rad/s, N m] (:data:`.joints.LIMITS`)."""
+        call = self._call("getLimits")
+        (name,) = parse_args(call, args, [("name", "str")])
+        return [list(LIMITS[j]) for j in joint_names(call, name)]
+
     def getJointNames(self, *args: Any) -> list[str]:  # noqa: N802
         return self.getBodyNames(*args)
 
@@ -373,10 +407,13 @@ class ALMotion(DeprecatedWalk, Service):
         names, _ = parse_args(call, args, [("names", "any"), ("useSensors", "bool")])
         joints = joint_names(call, names)
         with self._b.lock:
-            return [float(self._b.angles[j]) for j in joints]
+            # clipped on reading too: the backend starts every joint at 0 rad, outside the
+            # elbow rolls' ranges
+            return [clip_angle(j, float(self._b.angles[j])) for j in joints]
 
     def setAngles(self, *args: Any) -> None:  # noqa: N802
-        """``setAngles(names, angles, fractionMaxSpeed)``: stored; returns at once."""
+        """``setAngles(names, angles, fractionMaxSpeed)``: stored, clipped to each joint's range
+        (:data:`.joints.LIMITS`) as the robot clips them; returns at once."""
         call = self._call("setAngles")
         names, angles, speed = parse_args(
             call, args, [("names", "any"), ("angles", "any"), ("fractionMaxSpeed", "float")]
@@ -393,7 +430,7 @@ class ALMotion(DeprecatedWalk, Service):
         d = _values(call, "changes", changes, len(joints))
         with self._b.lock:
             for j, v in zip(joints, d, strict=True):
-                self._b.angles[j] += v
+                self._b.angles[j] = clip_angle(j, self._b.angles[j] + v)
 
     def angleInterpolation(self, *args: Any) -> None:  # noqa: N802
         """``angleInterpolation(names, angles, times, isAbsolute)``: blocks for the last time
@@ -417,12 +454,33 @@ class ALMotion(DeprecatedWalk, Service):
         self._set_angles(call, names, angles)
         self._b.sleep(0.5)
 
+    def angleInterpolationBezier(self, *args: Any) -> None:  # noqa: N802
+        """``angleInterpolationBezier(jointNames, times, controlPoints)``: blocks for the last
+        time [s]; each joint then stands at its last control point's angle (each point
+        ``[angle, handle1, handle2]`` or an angle; the handles shape a curve the 2-D robot has
+        no limb to follow). Choregraphe exports timelines in this form."""
+        call = self._call("angleInterpolationBezier")
+        names, times, points = parse_args(
+            call, args, [("jointNames", "list"), ("times", "list"), ("controlPoints", "list")]
+        )
+        joints = joint_names(call, names)
+        if len(times) != len(joints) or len(points) != len(joints):
+            raise NAOqiError(f"{call}: one row of times and of controlPoints per joint")
+        last = []
+        for row in points:
+            if not (isinstance(row, list | tuple) and row):
+                raise NAOqiError(f"{call}: controlPoints rows must be non-empty lists")
+            p = row[-1]
+            last.append(p[0] if isinstance(p, list | tuple) and p else p)
+        self._set_angles(call, joints, last)
+        self._b.sleep(max([0.0, *_flat_numbers(call, times)]))
+
     def _set_angles(self, call: str, names: Any, angles: Any, *, absolute: bool = True) -> None:
         joints = joint_names(call, names)
         vals = _values(call, "angles", angles, len(joints))
         with self._b.lock:
             for j, v in zip(joints, vals, strict=True):
-                self._b.angles[j] = v if absolute else self._b.angles[j] + v
+                self._b.angles[j] = clip_angle(j, v if absolute else self._b.angles[j] + v)
 
     def setStiffnesses(self, *args: Any) -> None:  # noqa: N802
         """``setStiffnesses(names, stiffnesses)`` in [0, 1]: all zero rests, any > 0 wakes."""

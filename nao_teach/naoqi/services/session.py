@@ -4,21 +4,28 @@ from __future__ import annotations
 
 from typing import Any
 
+from .awareness import ALBasicAwareness
 from .backend import SimBackend
 from .base import Service
+from .behaviors import ALBehaviorManager
 from .errors import NAOqiError
 from .events import ModuleCaller
 from .landmarks import ALLandMarkDetection
 from .laser import ALLaser
+from .leds import ALLeds
 from .life import ALAutonomousLife
+from .listening import ALAudioDevice, ALSpeechRecognition
 from .memory import ALMemory
 from .motion import ALMotion
 from .naoteachsim import NaoTeachSim
 from .navigation import ALNavigation
 from .posture import ALRobotPosture
 from .sonar import ALSonar
-from .speech import ALTextToSpeech
+from .speech import ALAnimatedSpeech, ALTextToSpeech
+from .system import ALBattery, ALSystem
+from .tracker import ALTracker
 from .video import ALVideoDevice
+from .vision_extractors import ALFaceDetection, ALRedBallDetection
 
 __all__ = ["SERVICE_CLASSES", "SERVICE_NAMES", "make_services", "service_names", "SimSession"]
 
@@ -35,7 +42,18 @@ SERVICE_CLASSES: dict[str, type[Service]] = {
         ALVideoDevice,
         ALRobotPosture,
         ALTextToSpeech,
+        ALAnimatedSpeech,
         ALAutonomousLife,
+        ALBasicAwareness,
+        ALLeds,
+        ALSystem,
+        ALBattery,
+        ALTracker,
+        ALFaceDetection,
+        ALRedBallDetection,
+        ALBehaviorManager,
+        ALSpeechRecognition,
+        ALAudioDevice,
         NaoTeachSim,
     )
 }
