@@ -1,10 +1,14 @@
 """The mission with the compiled kernels (:mod:`nao_teach.kernels`) is the mission.
 
-Each kernel is held to its readable code by its own unit tests; here whole closed-loop runs,
-where a small difference could grow (a gate, a choice of k or a wall pick that flips), must
-stay with the numpy code's: same periods, same end, every estimated and true pose within
-1e-9 m (measured: 1e-14). This is why the README's figures, measured with the numpy code,
-hold for the kernels too.
+Each kernel is held to its readable code by its own unit tests; here whole closed-loop runs
+of the mission's default settings, where a small difference could grow (a gate, a choice of k
+or a wall pick that flips), must stay with the numpy code's: same periods, same end, every
+estimated and true pose within 1e-9 m (measured: 1e-14 to 1e-11).
+
+Not everywhere: on the office tour without the wall-heading updates and with FEJ (seed 3) a
+last-bit difference grows from 1e-12 m at period 424 to 1 cm by the end (NEES 8.64 against
+8.74), as any rounding would in a filter that the walls no longer hold. So the kernels stay
+off by default and the README's figures are the numpy code's.
 """
 
 from __future__ import annotations
