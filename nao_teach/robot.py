@@ -304,15 +304,24 @@ class Robot:
             self.make_safe()
 
     def make_safe(self) -> None:
-        """Stop the walk and go to :attr:`safe_posture` (best effort, reports failures)."""
+        """Stop the walk and go to :attr:`safe_posture` (best effort, reports failures).
+
+        A Ctrl-C during these steps does not skip the rest, and is not lost: it is raised
+        again once the robot is safe (the user asked the program to stop)."""
+        interrupted: KeyboardInterrupt | None = None
         for what, fn in (
             ("stopMove", self.stop),
             (f"goToPosture({self.safe_posture!r})", lambda: self.posture(self.safe_posture)),
         ):
             try:
                 fn()
-            except BaseException as exc:  # noqa: BLE001 - a second Ctrl-C must not skip the rest
+            except KeyboardInterrupt as exc:
+                interrupted = exc
+                self._say(f"nao_teach.Robot: safety {what} interrupted (Ctrl-C); going on")
+            except BaseException as exc:  # noqa: BLE001 - a failure must not skip the rest
                 self._say(f"nao_teach.Robot: safety {what} failed: {exc}")
+        if interrupted is not None:
+            raise interrupted
 
     # -- sensors ---------------------------------------------------------------------------
 

@@ -276,3 +276,24 @@ def test_safety_failures_are_reported_not_raised(sim: SimSession) -> None:
             raise RuntimeError("original")
     assert "safety stopMove failed: ALMotion.stopMove: connection lost" in out.getvalue()
     assert sim.service("ALRobotPosture").getPosture() == "Crouch"  # the rest still ran
+
+
+def test_ctrl_c_while_making_safe_finishes_the_steps_then_is_raised(sim: SimSession) -> None:
+    """A Ctrl-C that lands in the safety steps (as when a walk ends just as the user presses
+    it) neither skips the posture nor is swallowed: the program still stops."""
+    out = io.StringIO()
+    r = Robot(sim, out=out)
+    motion = sim.service("ALMotion")
+    plain_stop = r.stop
+
+    def stop_then_ctrl_c(*a):
+        plain_stop()
+        raise KeyboardInterrupt
+
+    r.stop = stop_then_ctrl_c  # type: ignore[method-assign]
+    with pytest.raises(KeyboardInterrupt):
+        with r.session():
+            r.move(0.1, 0.0, 0.0)
+    assert not motion.moveIsActive()
+    assert sim.service("ALRobotPosture").getPosture() == "Crouch"  # the rest still ran
+    assert "stopMove interrupted" in out.getvalue()
