@@ -8,9 +8,11 @@ does the same arithmetic in one compiled call, the way scikit-learn keeps its re
 to its readable code by a test (``tests/unit/test_kernels_*.py``).
 
 The kernels add in another order than numpy's pairwise sums and BLAS, so their numbers differ
-in the last bits, and through a closed loop a whole mission differs a little (within its
-Monte-Carlo spread: ``benchmarks/bench_mission.py``). So they are off by default, and every
-figure of the README is for the default. Turn them on for a process with
+in the last bits. Through the mission's closed loop with its default settings whole runs stay
+within 1e-9 m of the numpy code's (``tests/integration/test_mission_compiled.py``), but on the
+office tour without wall-heading updates, which nothing holds, such a difference grows to a
+centimetre. A first compile takes 8-45 s (then it is cached on disk). So they are off by
+default, and every figure of the README is for the default. Turn them on for a process with
 :func:`use_compiled` or, for a block, ``with compiled():``; the command line and the
 benchmarks read ``NAO_TEACH_COMPILED`` (:mod:`nao_teach.environment`).
 
