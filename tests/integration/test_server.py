@@ -357,6 +357,10 @@ def test_ctrl_c_during_a_blocking_walk_stops_the_robot(serve) -> None:
 
     srv = serve("--speed", "2", "--scenario", "aisl_lab_no_obstacle")
     session = nao_teach.connect(srv.url)
+    # A terminal's Ctrl-C reaches Python's own handler. A suite started as a background job
+    # of a non-interactive shell (`make test &`) inherits SIGINT ignored, and then
+    # interrupt_main would do nothing: give the test the handler a terminal gives.
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         robot = Robot(session, speed_cap=1.0)
         x0 = robot.odometry()[0]
@@ -371,6 +375,7 @@ def test_ctrl_c_during_a_blocking_walk_stops_the_robot(serve) -> None:
         assert session.service("ALRobotPosture").getPosture() == "Crouch"
         assert motion.getRobotPosition(True)[0] - x0 < 1.0  # stopped long before 2.5 m
     finally:
+        signal.signal(signal.SIGINT, before)
         session.close()
 
 
