@@ -15,19 +15,15 @@ import math
 import numpy as np
 
 from nao_teach.estimation._ekf_fast import robot_block
+from nao_teach.geometry import wrap_angle_scalar
 from nao_teach.kernels import njit
-
-_TWO_PI = 2.0 * math.pi
 
 #: the readable robot block of ``_ekf_fast.predict_inplace``, compiled (one source for both)
 _robot_block = njit(robot_block)
 
 
-@njit
-def _wrap(a):  # pragma: no cover - compiled
-    """:func:`nao_teach.geometry.wrap_angle_scalar` (Python's float ``%``, as numba's)."""
-    w = (a + math.pi) % _TWO_PI - math.pi
-    return -math.pi if w >= math.pi else w
+#: :func:`nao_teach.geometry.wrap_angle_scalar`, compiled (one source for both)
+_wrap = njit(wrap_angle_scalar)
 
 
 @njit
